@@ -1,0 +1,38 @@
+"""cascade_theory: power-law velocity distributions in granular gases.
+
+Exact, verified and certified numbers for the theory of Ben-Naim, Machta
+and Machta, *Power-law velocity distributions in granular gases*.
+
+Examples
+--------
+>>> import mpmath, cascade_theory as ct
+>>> print(mpmath.nstr(ct.sigma(2, 1, 0, digits=12), 12))
+4.14921916662
+"""
+
+from .exponent import (
+    Enclosure,
+    quasi_elastic_kappa,
+    root_function,
+    sigma,
+    sigma_bounds,
+    sigma_enclosure,
+    sigma_quasi_elastic,
+)
+from .params import ParameterError, Params
+from .precision import VerificationError
+
+__all__ = [
+    "Enclosure",
+    "ParameterError",
+    "Params",
+    "VerificationError",
+    "quasi_elastic_kappa",
+    "root_function",
+    "sigma",
+    "sigma_bounds",
+    "sigma_enclosure",
+    "sigma_quasi_elastic",
+]
+
+__version__ = "0.1.0"

@@ -1,0 +1,595 @@
+"""The tail exponent sigma(d, lam, r): root equation, solver, enclosure, limits.
+
+A power law ``f(v) ~ v^-sigma`` solves the linear tail equation (Eq. (lbe))
+when ``s = sigma - d - lam`` is a root of the angular average (Eq. (root))
+
+    G(s) = <(alpha^s + beta^s - 1) mu^(lam/2)> / <mu^(lam/2)> = 0.
+
+With Euler's integral for 2F1 the average is, exactly (Eq. (main)),
+
+    G(s) = q^s R(s) + 2F1(-s/2, (lam+1)/2; (d+lam)/2; 1 - p^2) - 1,
+    R(s) = Gamma((s+lam+1)/2) Gamma((d+lam)/2)
+           / [Gamma((s+lam+d)/2) Gamma((lam+1)/2)],
+
+which is Eq. (main) multiplied through by ``q^s``.  ``G`` is strictly
+decreasing in ``s`` (``0 <= alpha, beta <= 1``), positive for ``s <= 1`` and
+negative for ``s >= 2`` (Sec. IV B), so the root is unique and lies in
+``[1, 2]``: the bounds ``d + 1 + lam <= sigma <= d + 2 + lam``.
+
+Numerics
+--------
+* :func:`sigma` solves ``G(s) = 0`` by the secant method with the working
+  precision grown as the iterates converge (each step about multiplies the
+  correct digits by the golden ratio, so each evaluation runs at the
+  precision the next iterate can use), then verifies the root with a residual
+  evaluated at a second, higher precision.
+* Near ``r = 1`` the argument ``z = 1 - p^2`` is within ``p^2`` of 1; near
+  ``d = 1`` the parameters ``c`` and ``b`` of 2F1 differ by ``(d-1)/2``.
+  Both differences must survive rounding, so the working precision is raised
+  on purpose by ``log10(1/p^2)`` and ``log10(1/(d-1))`` digits (mpmath's
+  hyp2f1 otherwise silently returns the elastic value when ``z`` rounds
+  to 1).  Large ``d`` cancels about ``log10(d)`` digits in ``2F1 - 1``.
+* :func:`sigma_enclosure` proves, in Arb ball arithmetic, that ``G`` changes
+  sign between two explicit binary numbers; Arb loses accuracy when
+  ``c - a - b = (d - 1 + s)/2`` is close to an integer (``r -> 1`` with odd
+  ``d``), so the Arb precision is doubled until the signs are decided.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+
+import flint
+import mpmath
+
+from .collision import alpha, beta
+from .params import ParameterError, Params, check_digits, exact
+from .precision import VerificationError, arb_workdps, fraction_digits, to_arb, to_mpf
+
+__all__ = [
+    "Enclosure",
+    "quasi_elastic_kappa",
+    "root_function",
+    "root_function_quad",
+    "sigma",
+    "sigma_bounds",
+    "sigma_enclosure",
+    "sigma_quasi_elastic",
+]
+
+GUARD = 10
+"""Guard digits carried by the solver beyond the requested ``digits``."""
+
+
+class _Equation:
+    """The root function G(s) for one parameter point, in three arithmetics."""
+
+    def __init__(self, P: Params) -> None:
+        self.P = P
+        self.one_d = P.d == 1
+        self.w = P.p * P.p  # 1 - z, exact
+        extra = fraction_digits(self.w) + 2
+        if not self.one_d:
+            extra += fraction_digits(P.d - 1) if P.d < 2 else 0
+            extra += math.ceil(math.log10(P.d))
+        self.extra = extra
+        """Digits lost to representing z, d - 1 and to cancellation in 2F1 - 1."""
+        self._cache: dict[int, tuple] = {}
+
+    # -- mpmath ---------------------------------------------------------------
+    def _constants(self, prec: int) -> tuple:
+        """The s-independent mpf constants at binary precision ``prec``, cached."""
+        cached = self._cache.get(prec)
+        if cached is None:
+            P = self.P
+            p, q = to_mpf(P.p), to_mpf(P.q)
+            if self.one_d:
+                cached = (p, q)
+            else:
+                b = to_mpf((P.lam + 1) / 2)
+                c = to_mpf((P.d + P.lam) / 2)
+                cached = (
+                    q,
+                    to_mpf(P.lam + 1),
+                    to_mpf(P.lam + P.d),
+                    b,
+                    c,
+                    to_mpf(1 - self.w),  # z, rounded once from the exact value
+                    mpmath.gammaprod([c], [b]),
+                )
+            self._cache[prec] = cached
+        return cached
+
+    def mp(self, s: mpmath.mpf, dps: int) -> mpmath.mpf:
+        """G(s) with about ``dps`` correct digits (absolute, since |G| <= 1)."""
+        with mpmath.workdps(dps + self.extra):
+            s = mpmath.mpf(s)
+            if self.one_d:
+                p, q = self._constants(mpmath.mp.prec)
+                return q**s + p**s - 1  # Eq. (root) with mu = 1: alpha = q, beta = p
+            q, lam1, lamd, b, c, z, gcb = self._constants(mpmath.mp.prec)
+            R = mpmath.gammaprod([(s + lam1) / 2], [(s + lamd) / 2]) * gcb
+            return q**s * R + mpmath.hyp2f1(-s / 2, b, c, z) - 1  # Eq. (main)
+
+    # -- Arb ------------------------------------------------------------------
+    def arb(self, s: flint.arb) -> flint.arb:
+        """G(s) as an Arb ball at the current python-flint precision."""
+        P = self.P
+        p, q = to_arb(P.p), to_arb(P.q)
+        if self.one_d:
+            return (q.log() * s).exp() + (p.log() * s).exp() - 1
+        lam, d = to_arb(P.lam), to_arb(P.d)
+        b = to_arb((P.lam + 1) / 2)
+        c = to_arb((P.d + P.lam) / 2)
+        z = to_arb(1 - self.w)
+        R = ((s + lam + 1) / 2).gamma() * c.gamma() * ((s + lam + d) / 2).rgamma() * b.rgamma()
+        return (q.log() * s).exp() * R + z.hypgeom_2f1(-s / 2, b, c) - 1  # Eq. (main)
+
+    # -- double precision, for the starting guess only ------------------------
+    def float_root(self) -> tuple[float, float] | None:
+        """Root of G and the slope G' there in double precision, or None.
+
+        Only a starting point: scipy's hyp2f1 may lose digits near z = 1,
+        and the solver measures how good the start really was.
+        """
+        from scipy import special
+
+        P = self.P
+        p, q, lam, d = float(P.p), float(P.q), float(P.lam), float(P.d)
+        if self.one_d:
+            return 1.0, math.log(q) * q + math.log(p) * p
+        b, c, z = (lam + 1) / 2, (d + lam) / 2, float(1 - self.w)
+        lg = special.gammaln(c) - special.gammaln(b)
+
+        def G(s: float) -> float:
+            lr = special.gammaln((s + lam + 1) / 2) - special.gammaln((s + lam + d) / 2) + lg
+            return math.exp(s * math.log(q) + lr) + special.hyp2f1(-s / 2, b, c, z) - 1
+
+        root = _float_bracket(G)
+        if root is None:  # scipy's hyp2f1 returns NaN in places (large c)
+            root = _float_bracket(lambda s: float(self.mp(mpmath.mpf(s), 15)))
+        if root is None:
+            return None
+        h = 1e-5
+        slope = (G(root + h) - G(root - h)) / (2 * h)
+        if not (math.isfinite(slope) and slope < 0):
+            slope = float(mpmath.diff(lambda s: self.mp(s, 20), root))
+        return root, slope
+
+
+def _float_bracket(G) -> float | None:
+    """Root of a decreasing float function on [1, 2], or None if it fails."""
+    from scipy import optimize
+
+    try:
+        lo, hi = G(1.0), G(2.0)
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            return None
+        if lo <= 0 or hi >= 0:  # root within rounding of an endpoint
+            return 1.0 if abs(lo) < abs(hi) else 2.0
+        return float(optimize.brentq(G, 1.0, 2.0, xtol=1e-15, rtol=1e-15))
+    except (ValueError, ArithmeticError, RuntimeError):
+        return None
+
+
+def _plan(a0: float, d0: int, a1: float, full: int, accept: int, depth: int = 5):
+    """Choose the precision of the next evaluation of the secant iteration.
+
+    ``x0`` is correct to ``a0`` digits with ``G(x0)`` known to ``d0`` digits,
+    and the new iterate ``x1`` to ``a1`` digits.  Evaluating ``G(x1)`` to
+    ``D`` digits gives an iterate correct to about
+    ``min(a1 + min(a0, min(d0, D) - a0), D)`` digits: the secant slope is only
+    as good as ``a0`` and as the digits of ``G`` that survive division by
+    ``|x1 - x0| ~ 10^-a0``.  A short look-ahead picks the ``D`` that reaches
+    ``accept`` digits at the least cost (cost ~ D^1.8 per evaluation).
+
+    Returns
+    -------
+    (cost, D)
+    """
+    best = (math.inf, full)
+    candidates = {full, min(full, int(a1 + a0) + 5), min(full, int(2 * a1) + 5)}
+    for D in sorted(candidates):
+        a2 = min(a1 + min(a0, min(d0, D) - a0), D) - 1
+        cost = float(D) ** 1.8
+        if a2 < accept:
+            if a2 <= a1:
+                continue
+            if depth == 0:  # beyond the look-ahead: the secant's golden-ratio growth
+                cost += 2 * (float(full) ** 1.8) * math.log(accept / a2) / math.log(1.6)
+            else:
+                cost += _plan(a1, D, a2, full, accept, depth - 1)[0]
+        if cost < best[0]:
+            best = (cost, D)
+    return best
+
+
+def _solve(eq: _Equation, digits: int) -> tuple[mpmath.mpf, mpmath.mpf]:
+    """Root s of G and the slope G'(s), verified; at ``digits + GUARD`` digits."""
+    target = digits + GUARD
+    accept = digits + 6  # the verification below asks for digits + 4
+    full = target + 5
+    start = eq.float_root()
+    if start is None:  # robust but slower start: bracketing at 20 digits
+        with mpmath.workdps(25):
+            root = mpmath.findroot(lambda s: eq.mp(s, 25), (1, 2), solver="anderson")
+            dg = mpmath.diff(lambda s: eq.mp(s, 25), root)
+        start = (float(root), float(dg))
+    # One Newton step from the double-precision root with its approximate
+    # slope (a central difference, good to about 9 digits), then secant steps.
+    x_prev = mpmath.mpf(start[0])
+    dps = dps_prev = full if full <= 45 else 37
+    g_prev = eq.mp(x_prev, dps)
+    with mpmath.workdps(dps + 5):
+        x = x_prev - g_prev / start[1]
+        delta = abs(x - x_prev)
+    acc_prev = float(-mpmath.log10(delta)) if delta else float(dps)
+    acc_new = min(acc_prev + 8, dps) - 1
+    if dps >= full and acc_new >= accept:
+        slope = mpmath.mpf(start[1])
+    else:
+        slope = None
+        dps = _plan(acc_prev, dps_prev, acc_new, full, accept)[1]
+        g = eq.mp(x, dps)
+    for _ in range(200 if slope is None else 0):
+        with mpmath.workdps(dps + 5):
+            slope = (g - g_prev) / (x - x_prev)
+            if not slope < 0:
+                break
+            x_new = x - g / slope
+            delta = abs(x_new - x)
+        # |x_new - x| estimates the error of x.  The secant slope is accurate
+        # to about acc_prev digits (its distance from G'(x)) and to the digits
+        # of g and g_prev that survive division by |x - x_prev| ~ 10^-acc_prev.
+        acc_x = float(-mpmath.log10(delta)) if delta else float(dps)
+        slope_acc = min(acc_prev, min(dps, dps_prev) - acc_prev)
+        acc_new = min(acc_x + slope_acc, dps) - 1
+        if acc_new >= accept:
+            x = x_new
+            break
+        if not delta:  # exact at this precision: only more precision helps
+            dps = dps_prev = full
+            g = eq.mp(x, dps)
+            continue
+        x_prev, g_prev, acc_prev, dps_prev = x, g, acc_x, dps
+        x = x_new
+        if not 0.5 < x < 2.5:
+            break
+        dps = _plan(acc_x, dps_prev, acc_new, full, accept)[1]
+        g = eq.mp(x, dps)
+    # Verification: residual at a second, higher precision, over the slope.
+    check = digits + 4
+    with mpmath.workdps(target + 7):
+        if not (slope < 0 and 0.5 < x < 2.5):
+            raise VerificationError(
+                f"sigma: the secant iteration did not converge for {eq.P} (slope {slope})"
+            )
+        residual = eq.mp(x, target + 7)
+        error = abs(residual / slope)
+        if error > mpmath.mpf(10) ** (-check):
+            raise VerificationError(
+                f"sigma: root not verified to {digits} digits for {eq.P}: "
+                f"residual/slope = {mpmath.nstr(error, 5)} at {target + 7} digits"
+            )
+    return x, slope
+
+
+def _params(d: object, lam: object, r: object) -> Params:
+    return d if isinstance(d, Params) else Params(d, lam, r)
+
+
+def sigma(d: object, lam: object, r: object, *, digits: int = 30) -> mpmath.mpf:
+    """The tail exponent sigma(d, lam, r), the root of Eq. (main).
+
+    Parameters
+    ----------
+    d : number
+        Spatial dimension, real ``d >= 1``.
+    lam : number
+        Homogeneity index, ``0 <= lam <= 1``.
+    r : number
+        Restitution coefficient, ``0 <= r < 1``; decimal strings are exact.
+    digits : int, optional
+        Significant digits wanted (1 to 100000).  The result has relative
+        error below ``10**-digits``, verified by a residual evaluated at a
+        second precision; it carries a few guard digits, so
+        ``mpmath.nstr(sigma(...), digits)`` prints correctly rounded digits.
+
+    Returns
+    -------
+    mpmath.mpf
+        sigma.  For ``d = 1`` exactly ``2 + lam`` (Eq. (sigma-1d)).
+
+    Raises
+    ------
+    ParameterError
+        A parameter is out of range.
+    VerificationError
+        The root could not be verified (never seen in the tested domain).
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> print(mpmath.nstr(sigma(3, 1, 0, digits=20), 20))
+    5.2336526144368812942
+    >>> print(sigma(1, "0.5", "0.3", digits=10))
+    2.5
+    """
+    digits = check_digits(digits)
+    P = _params(d, lam, r)
+    out = digits + 3
+    eq = _Equation(P)
+    if eq.one_d:
+        # Eq. (sigma-1d): p^(sigma-1-lam) + q^(sigma-1-lam) = 1 at sigma = 2 + lam,
+        # verified exactly because p + q = 1.
+        if P.p + P.q != 1:  # pragma: no cover - Params guarantees it
+            raise VerificationError("p + q != 1")
+        with mpmath.workdps(out):
+            return to_mpf(2 + P.lam)
+    s, _ = _solve(eq, digits)
+    with mpmath.workdps(out + eq.extra):
+        value = to_mpf(P.d + P.lam) + s
+    with mpmath.workdps(out):
+        return +value
+
+
+def root_function(sigma: object, d: object, lam: object, r: object, *, digits: int = 30):
+    """The normalised angular average G(s), s = sigma - d - lam (Eqs. (root), (main)).
+
+    ``G = <(alpha^s + beta^s - 1) mu^(lam/2)> / <mu^(lam/2)>``, evaluated in
+    closed form with 2F1 and Gamma functions, to ``digits`` correct digits
+    (absolute; ``|G| <= 1``), verified at a second precision.
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> print(mpmath.nstr(root_function(3, 1, 0, "0.5", digits=15), 15))  # 1D: q + p - 1
+    0.0
+    >>> root_function(4, 2, 0, 0, digits=15) > 0  # s = 2: sign of M_2 <= 0 ...
+    False
+    """
+    digits = check_digits(digits)
+    P = _params(d, lam, r)
+    eq = _Equation(P)
+    with mpmath.workdps(digits + GUARD + eq.extra):
+        s = mpmath.mpf(sigma) - to_mpf(P.d + P.lam)
+    return _two_precisions(lambda dps: eq.mp(s, dps), digits, "root_function")
+
+
+def root_function_quad(sigma: object, d: object, lam: object, r: object, *, digits: int = 20):
+    """G(s) by direct quadrature of the angular average, Eq. (root).
+
+    An independent cross-check of :func:`root_function`: no 2F1 and no Gamma
+    function, only ``alpha``, ``beta`` (Eq. (sp)) and the angular measure
+    (Eq. (g)) with ``mu = sin^2 t``, which turns the weight
+    ``mu^(-1/2) (1-mu)^((d-3)/2) dmu`` into ``2 cos^(d-2) t dt``.  Slow;
+    meant for tests at moderate ``digits`` and ``d`` (up to ~50).
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> g1 = root_function_quad(4, 2, 1, 0, digits=15)
+    >>> g2 = root_function(4, 2, 1, 0, digits=15)
+    >>> abs(g1 - g2) < 1e-14
+    True
+    """
+    digits = check_digits(digits)
+    P = _params(d, lam, r)
+    with mpmath.workdps(digits + GUARD + _Equation(P).extra):
+        s = mpmath.mpf(sigma) - to_mpf(P.d + P.lam)
+        if P.d == 1:  # the measure is a point mass at mu = 1
+            return to_mpf(P.q) ** s + to_mpf(P.p) ** s - 1
+
+    def average(dps: int) -> mpmath.mpf:
+        with mpmath.workdps(dps + GUARD):
+            p, lam_, d_ = to_mpf(P.p), to_mpf(P.lam), to_mpf(P.d)
+            cut = [0, mpmath.pi / 2] if d_ < 8 else [0, 1 / mpmath.sqrt(d_), 4 / mpmath.sqrt(d_), mpmath.pi / 2]
+
+            def weight(t):
+                return mpmath.cos(t) ** (d_ - 2) * mpmath.sin(t) ** lam_
+
+            def integrand(t):
+                mu = mpmath.sin(t) ** 2
+                return (alpha(mu, p) ** s + beta(mu, p) ** s - 1) * weight(t)  # Eq. (root)
+
+            return mpmath.quad(integrand, cut) / mpmath.quad(weight, cut)
+
+    return _two_precisions(average, digits, "root_function_quad")
+
+
+def _two_precisions(fn, digits: int, name: str) -> mpmath.mpf:
+    """Evaluate ``fn(dps)`` at two precisions; return it if they agree to ``digits``."""
+    a = fn(digits + GUARD)
+    b = fn(digits + 2 * GUARD)
+    with mpmath.workdps(digits + 2 * GUARD):
+        scale = max(abs(b), mpmath.mpf(1))
+        if abs(a - b) > scale * mpmath.mpf(10) ** (-digits - 1):
+            raise VerificationError(
+                f"{name}: values at {digits + GUARD} and {digits + 2 * GUARD} digits "
+                f"differ by {mpmath.nstr(abs(a - b), 5)}"
+            )
+    with mpmath.workdps(digits + 3):
+        return +b
+
+
+def sigma_bounds(d: object, lam: object) -> tuple[Fraction, Fraction]:
+    """The paper's bounds ``(d + 1 + lam, d + 2 + lam)`` on sigma (Sec. V), exactly.
+
+    Examples
+    --------
+    >>> sigma_bounds(2, "0.5")
+    (Fraction(7, 2), Fraction(9, 2))
+    """
+    P = Params(d, lam, 0)
+    return P.d + 1 + P.lam, P.d + 2 + P.lam
+
+
+def quasi_elastic_kappa(d: object, lam: object, *, digits: int = 30) -> mpmath.mpf:
+    """Slope kappa(d, lam) of sigma = d + 2 + lam - kappa (1 - r) + O((1 - r)^2).
+
+    Expanding G(s; p) about the elastic root s = 2, p = 0: ``dG/dp = -2 R(2)``
+    with ``R(2) = (lam+1)/(d+lam)`` (from ``q^s``; the 2F1 depends on ``p``
+    only through ``p^2`` and ``p^(d-1+s)``), and ``dG/ds`` follows from Gauss's
+    sum 2F1(a, b; c; 1) = Gamma(c) Gamma(c-a-b) / [Gamma(c-a) Gamma(c-b)] and
+    the digamma function psi.  With ``c = (d + lam)/2``,
+
+        kappa = 2 (lam + 1) / [ (lam + 1) (psi(c + 1) - psi((lam + 3)/2))
+                                + (d - 1) (psi(c + 1) - psi((d + 1)/2)) ].
+
+    kappa diverges like 1/(d - 1) as d -> 1: the limits d -> 1 and r -> 1 do
+    not commute (Sec. V).  Derived here, not printed in the paper; checked in
+    the tests against the exact exponent at 1 - r down to 1e-12.
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> print(mpmath.nstr(quasi_elastic_kappa(3, 0, digits=15), 15))
+    1.62944567663546
+    """
+    digits = check_digits(digits)
+    P = Params(d, lam, 0)
+    if P.d == 1:
+        raise_kappa_at_d1(d)
+
+    def kappa(dps: int) -> mpmath.mpf:
+        extra = fraction_digits(P.d - 1) if P.d < 2 else 0
+        with mpmath.workdps(dps + extra):
+            d_, lam_ = to_mpf(P.d), to_mpf(P.lam)
+            c1 = to_mpf((P.d + P.lam) / 2 + 1)
+            den = (lam_ + 1) * (mpmath.digamma(c1) - mpmath.digamma((lam_ + 3) / 2)) + (
+                d_ - 1
+            ) * (mpmath.digamma(c1) - mpmath.digamma((d_ + 1) / 2))
+            return 2 * (lam_ + 1) / den
+
+    return _two_precisions(kappa, digits, "quasi_elastic_kappa")
+
+
+def raise_kappa_at_d1(d: object) -> None:
+    """Refuse d = 1 for kappa: it diverges there (non-commuting limits)."""
+    raise ParameterError(
+        "d",
+        d,
+        "d > 1",
+        "kappa(d, lam) diverges as d -> 1: in one dimension sigma = 2 + lam for every r",
+    )
+
+
+def sigma_quasi_elastic(d: object, lam: object, r: object, *, digits: int = 30) -> mpmath.mpf:
+    """Leading quasi-elastic behaviour ``d + 2 + lam - kappa(d, lam) (1 - r)``.
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> approx = sigma_quasi_elastic(3, 0, "0.999999", digits=20)
+    >>> exact = sigma(3, 0, "0.999999", digits=20)
+    >>> abs(approx - exact) < 1e-10   # the remainder is O((1 - r)^2)
+    True
+    """
+    digits = check_digits(digits)
+    P = Params(d, lam, r)
+    kappa = quasi_elastic_kappa(P.d, P.lam, digits=digits + 5)
+    with mpmath.workdps(digits + 5 + fraction_digits(1 - P.r)):
+        value = to_mpf(P.d + 2 + P.lam) - kappa * to_mpf(1 - P.r)
+    with mpmath.workdps(digits + 3):
+        return +value
+
+
+@dataclass(frozen=True)
+class Enclosure:
+    """A certified interval ``[lower, upper]`` that contains sigma.
+
+    Attributes
+    ----------
+    lower, upper : mpmath.mpf
+        Exact binary endpoints.  Arb ball arithmetic proved
+        ``G(lower - d - lam) > 0 > G(upper - d - lam)``; as G is continuous and
+        strictly decreasing, sigma lies strictly between them (or equals both
+        when ``lower == upper``, the exact 1D case).
+    digits : int
+        Requested relative width ``(upper - lower)/lower <= 10**-digits``.
+    method : str
+        How the enclosure was proved.
+    """
+
+    lower: mpmath.mpf
+    upper: mpmath.mpf
+    digits: int
+    method: str
+
+    @property
+    def rel_width(self) -> mpmath.mpf:
+        """Relative width ``(upper - lower) / lower``."""
+        with mpmath.workdps(30):
+            return (self.upper - self.lower) / self.lower
+
+    def contains(self, x: object) -> bool:
+        """Whether ``lower <= x <= upper`` (x compared exactly)."""
+        if isinstance(x, mpmath.mpf):
+            return bool(self.lower <= x <= self.upper)  # mpf comparisons are exact
+        value = exact(x, "x")
+        return exact(self.lower, "lower") <= value <= exact(self.upper, "upper")
+
+    def __str__(self) -> str:
+        n = self.digits + 3
+        return f"[{mpmath.nstr(self.lower, n)}, {mpmath.nstr(self.upper, n)}]"
+
+
+def sigma_enclosure(d: object, lam: object, r: object, *, digits: int = 30) -> Enclosure:
+    """A certified enclosure of sigma with relative width at most ``10**-digits``.
+
+    The candidate root comes from :func:`sigma`; the proof is independent of
+    it: python-flint (Arb) evaluates G at the two endpoints in ball arithmetic
+    and shows the signs differ.  The Arb precision starts at
+    ``digits + GUARD`` plus the digits lost near ``z = 1`` and ``d = 1`` and
+    is doubled (up to five times) while a sign is undecided.
+
+    Examples
+    --------
+    >>> enc = sigma_enclosure(2, 1, 0, digits=20)
+    >>> enc.contains(sigma(2, 1, 0, digits=25))
+    True
+    >>> enc.rel_width <= 1e-20
+    True
+    """
+    digits = check_digits(digits)
+    P = _params(d, lam, r)
+    eq = _Equation(P)
+    dps = digits + GUARD + eq.extra
+    if eq.one_d:  # exact: G(1) = q + p - 1 = 0 (Eq. (sigma-1d))
+        exact_value = 2 + P.lam
+        prec = int(3.33 * dps) + 10
+        rnd = mpmath.libmp
+        lo = mpmath.mp.make_mpf(
+            rnd.from_rational(exact_value.numerator, exact_value.denominator, prec, "f")
+        )
+        hi = mpmath.mp.make_mpf(
+            rnd.from_rational(exact_value.numerator, exact_value.denominator, prec, "c")
+        )
+        return Enclosure(lo, hi, digits, "exact: p + q = 1 (Eq. (sigma-1d))")
+    center = sigma(P, None, None, digits=digits + 4)
+    with mpmath.workdps(digits + 8):
+        half = center * mpmath.mpf(10) ** (-digits) * mpmath.mpf("0.45")
+        lower, upper = center - half, center + half  # exact binary numbers
+    shift = P.d + P.lam
+    for attempt in range(6):
+        with arb_workdps(dps):
+            g_lo = eq.arb(to_arb(lower) - to_arb(shift))
+            g_hi = eq.arb(to_arb(upper) - to_arb(shift))
+            if g_lo > 0 and g_hi < 0:
+                return Enclosure(
+                    lower,
+                    upper,
+                    digits,
+                    f"Arb sign change of Eq. (main) at {flint.ctx.prec} bits",
+                )
+            if g_lo < 0 or g_hi > 0:  # decided, but wrong: the candidate is off
+                raise VerificationError(
+                    f"sigma_enclosure: G has the same sign at both ends for {P}"
+                )
+        dps *= 2
+    raise VerificationError(
+        f"sigma_enclosure: signs undecided at {dps // 2} digits for {P} "
+        f"(G(lower) = {g_lo}, G(upper) = {g_hi})"
+    )

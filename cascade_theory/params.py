@@ -1,0 +1,234 @@
+"""Validated model parameters ``(d, lam, r)`` and the collision parameters ``p, q``.
+
+Every number that enters a computation is first converted to an exact
+:class:`fractions.Fraction`, so that a decimal string means exactly what it
+says: ``"0.7"`` is 7/10, not the nearest binary double, and
+``r = "0.9999999999999999999999999"`` keeps all of its nines.  A Python
+``float`` is converted exactly too (it *is* a dyadic rational), and so is an
+``mpmath.mpf``.
+
+The domain follows Sec. II of the paper: spatial dimension ``d >= 1`` (real),
+homogeneity index ``0 <= lam <= 1`` and restitution coefficient ``0 <= r < 1``,
+with ``p = (1 - r)/2`` and ``q = 1 - p`` (Eq. (rule-1d)).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import re
+from dataclasses import dataclass
+from fractions import Fraction
+
+import mpmath
+
+__all__ = [
+    "MAX_DIGITS",
+    "ParameterError",
+    "Params",
+    "check_digits",
+    "exact",
+]
+
+MAX_DIGITS = 100000
+"""Largest number of significant digits any routine accepts."""
+
+_DECIMAL = re.compile(r"^[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$")
+_RATIONAL = re.compile(r"^[+-]?\d+/\d+$")
+
+
+class ParameterError(ValueError):
+    """A parameter lies outside its allowed range or is not a number.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, as in the paper (``d``, ``lam``, ``r``, ...).
+    value : object
+        The offending value, as the caller gave it.
+    allowed : str
+        The allowed range, in words.
+    reason : str, optional
+        Extra explanation (for example why the range is what it is).
+
+    Examples
+    --------
+    >>> err = ParameterError("r", 1, "0 <= r < 1")
+    >>> str(err)
+    'r = 1 is out of range: allowed 0 <= r < 1'
+    """
+
+    def __init__(self, name: str, value: object, allowed: str, reason: str = "") -> None:
+        self.name = name
+        self.value = value
+        self.allowed = allowed
+        self.reason = reason
+        message = f"{name} = {value!r} is out of range: allowed {allowed}"
+        if isinstance(value, str):
+            message = f"{name} = {value!r} is not valid: allowed {allowed}"
+        if reason:
+            message += f" ({reason})"
+        super().__init__(message)
+
+
+def exact(value: object, name: str) -> Fraction:
+    """Convert a number to an exact :class:`~fractions.Fraction`.
+
+    Parameters
+    ----------
+    value : int, float, Fraction, mpmath.mpf or str
+        The number.  Strings may be decimals (``"0.7"``, ``"1e-30"``) or
+        ratios (``"7/10"``); they are read exactly.
+    name : str
+        The parameter's name, used in the error message.
+
+    Returns
+    -------
+    Fraction
+        The exact value.
+
+    Raises
+    ------
+    ParameterError
+        For NaN, infinities, booleans, and anything that is not a number.
+
+    Examples
+    --------
+    >>> exact("0.7", "r")
+    Fraction(7, 10)
+    >>> exact(0.5, "r")
+    Fraction(1, 2)
+    >>> exact("1/3", "lam")
+    Fraction(1, 3)
+    """
+    allowed = "a finite real number (int, float, Fraction, mpf or decimal string)"
+    if isinstance(value, bool):
+        raise ParameterError(name, value, allowed)
+    if isinstance(value, Fraction):
+        return value
+    if isinstance(value, numbers.Integral):
+        return Fraction(int(value))
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise ParameterError(name, value, allowed)
+        return Fraction(value)
+    if isinstance(value, mpmath.mpf):
+        if not mpmath.isfinite(value):
+            raise ParameterError(name, value, allowed)
+        man, exp = value.man_exp
+        return Fraction(int(man)) * Fraction(2) ** int(exp)
+    if isinstance(value, numbers.Rational):
+        return Fraction(int(value.numerator), int(value.denominator))
+    if isinstance(value, str):
+        text = value.strip()
+        if _DECIMAL.match(text) or _RATIONAL.match(text):
+            try:
+                return Fraction(text)
+            except (ValueError, ZeroDivisionError):
+                pass
+        raise ParameterError(name, value, allowed)
+    if isinstance(value, numbers.Real):
+        try:
+            as_float = float(value)
+        except (TypeError, ValueError):
+            raise ParameterError(name, value, allowed) from None
+        if not math.isfinite(as_float):
+            raise ParameterError(name, value, allowed)
+        return Fraction(as_float)
+    raise ParameterError(name, value, allowed)
+
+
+def check_digits(digits: object) -> int:
+    """Validate a requested number of significant digits.
+
+    Parameters
+    ----------
+    digits : int
+        Requested significant digits, from 1 to ``MAX_DIGITS``.
+
+    Returns
+    -------
+    int
+        The same number.
+
+    Examples
+    --------
+    >>> check_digits(30)
+    30
+    """
+    allowed = f"an integer from 1 to {MAX_DIGITS}"
+    if isinstance(digits, bool) or not isinstance(digits, numbers.Integral):
+        raise ParameterError("digits", digits, allowed)
+    if not 1 <= int(digits) <= MAX_DIGITS:
+        raise ParameterError("digits", digits, allowed)
+    return int(digits)
+
+
+@dataclass(frozen=True)
+class Params:
+    """The model parameters of the paper, validated and exact.
+
+    Parameters
+    ----------
+    d : number
+        Spatial dimension, real, ``d >= 1``.
+    lam : number
+        Homogeneity index of the collision rate, ``0 <= lam <= 1``
+        (``lam = 0`` Maxwell molecules, ``lam = 1`` hard spheres).
+    r : number
+        Restitution coefficient, ``0 <= r < 1``.
+
+    Attributes
+    ----------
+    d, lam, r : Fraction
+        The exact values.
+    p, q : Fraction
+        Collision parameters ``p = (1 - r)/2`` and ``q = 1 - p``.
+
+    Examples
+    --------
+    >>> P = Params(2, 1, "0.9")
+    >>> P.p, P.q
+    (Fraction(1, 20), Fraction(19, 20))
+    >>> Params(2, 1, 1)
+    Traceback (most recent call last):
+    ...
+    cascade_theory.params.ParameterError: r = 1 is out of range: allowed 0 <= r < 1 (...)
+    """
+
+    d: Fraction
+    lam: Fraction
+    r: Fraction
+
+    def __init__(self, d: object, lam: object, r: object) -> None:
+        d_ = exact(d, "d")
+        lam_ = exact(lam, "lam")
+        r_ = exact(r, "r")
+        if d_ < 1:
+            raise ParameterError("d", d, "real d >= 1")
+        if not 0 <= lam_ <= 1:
+            raise ParameterError("lam", lam, "0 <= lam <= 1")
+        if r_ == 1:
+            raise ParameterError(
+                "r",
+                r,
+                "0 <= r < 1",
+                "r = 1 is elastic: the stationary state is Maxwellian, there is no "
+                "power-law tail, and the limit r -> 1 is singular; use r close to 1 "
+                "as an exact decimal string instead",
+            )
+        if not 0 <= r_ < 1:
+            raise ParameterError("r", r, "0 <= r < 1")
+        object.__setattr__(self, "d", d_)
+        object.__setattr__(self, "lam", lam_)
+        object.__setattr__(self, "r", r_)
+
+    @property
+    def p(self) -> Fraction:
+        """Collision parameter ``p = (1 - r)/2`` (Eq. (rule-1d))."""
+        return (1 - self.r) / 2
+
+    @property
+    def q(self) -> Fraction:
+        """Collision parameter ``q = 1 - p`` (Eq. (rule-1d))."""
+        return 1 - self.p

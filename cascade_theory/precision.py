@@ -1,0 +1,107 @@
+"""Precision discipline shared by every numerical routine.
+
+Each routine takes ``digits``, works with guard digits inside
+:func:`mpmath.workdps` (or :func:`arb_workdps` for python-flint), restores the
+global state on the way out, and verifies its result before returning.  A
+result that cannot be verified raises :class:`VerificationError`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from contextlib import contextmanager
+from fractions import Fraction
+
+import flint
+import mpmath
+
+__all__ = [
+    "VerificationError",
+    "arb_workdps",
+    "fraction_digits",
+    "to_arb",
+    "to_mpf",
+]
+
+
+class VerificationError(ArithmeticError):
+    """A computed value could not be verified to the requested accuracy."""
+
+
+@contextmanager
+def arb_workdps(dps: int) -> Iterator[None]:
+    """Set python-flint's working precision to ``dps`` digits, then restore it.
+
+    Examples
+    --------
+    >>> import flint
+    >>> before = flint.ctx.prec
+    >>> with arb_workdps(100):
+    ...     flint.ctx.dps >= 100
+    True
+    >>> flint.ctx.prec == before
+    True
+    """
+    saved = flint.ctx.prec
+    try:
+        flint.ctx.dps = int(dps)
+        yield
+    finally:
+        flint.ctx.prec = saved
+
+
+def to_mpf(x: Fraction) -> mpmath.mpf:
+    """Round an exact rational to the current mpmath precision.
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> with mpmath.workdps(20):
+    ...     print(to_mpf(Fraction(1, 3)))
+    0.33333333333333333333
+    """
+    if x.denominator == 1:
+        return +mpmath.mpf(x.numerator)
+    return mpmath.mpf(x.numerator) / x.denominator
+
+
+def to_arb(x: Fraction | mpmath.mpf) -> flint.arb:
+    """Convert an exact rational or an mpf to an Arb ball containing it.
+
+    A dyadic value (every mpf, and rationals such as 3/2) becomes an exact
+    ball of radius zero; any other rational is rounded at the current
+    python-flint precision with a radius that covers the rounding.
+
+    Examples
+    --------
+    >>> to_arb(Fraction(3, 2)).is_exact()
+    True
+    >>> to_arb(Fraction(1, 10)).contains(flint.fmpq(1, 10))
+    True
+    """
+    if isinstance(x, mpmath.mpf):
+        man, exp = x.man_exp
+        return flint.arb((int(man), int(exp)))
+    return flint.arb(flint.fmpq(x.numerator, x.denominator))
+
+
+def fraction_digits(x: Fraction) -> int:
+    """Decimal digits needed to resolve ``x`` next to 1: ``ceil(log10(1/|x|))``.
+
+    Used to raise the working precision when a quantity such as ``1 - z`` or
+    ``d - 1`` is tiny and must survive the rounding of ``z`` or ``d``.
+
+    Examples
+    --------
+    >>> fraction_digits(Fraction(1, 10**30))
+    30
+    >>> fraction_digits(Fraction(1, 2))
+    1
+    """
+    if x == 0:
+        raise ValueError("fraction_digits needs a non-zero value")
+    x = abs(x)
+    # log10 of a Fraction without overflow: difference of integer logs.
+    value = math.log10(x.denominator) - math.log10(x.numerator)
+    return max(0, math.ceil(value))
