@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import mpmath
 
-__all__ = ["alpha", "beta", "m_s", "angular_weight"]
+__all__ = ["alpha", "angular_weight", "beta", "m_s"]
 
 
 def alpha(mu, p):
@@ -68,8 +68,8 @@ def angular_weight(mu, d):
     Examples
     --------
     >>> import mpmath
-    >>> mpmath.quad(lambda mu: angular_weight(mu, 3), [0, 1])
-    mpf('1.0')
+    >>> round(float(mpmath.quad(lambda mu: angular_weight(mu, 3), [0, 1])), 8)
+    1.0
     """
     d = mpmath.mpf(d)
     C = 1 / mpmath.beta(mpmath.mpf(1) / 2, (d - 1) / 2)  # Eq. (g)

@@ -345,10 +345,10 @@ def root_function(sigma: object, d: object, lam: object, r: object, *, digits: i
     Examples
     --------
     >>> import mpmath
-    >>> print(mpmath.nstr(root_function(3, 1, 0, "0.5", digits=15), 15))  # 1D: q + p - 1
+    >>> print(mpmath.nstr(root_function(3, 1, 1, "0.5", digits=15), 15))  # 1D, s = 1: q + p - 1
     0.0
-    >>> root_function(4, 2, 0, 0, digits=15) > 0  # s = 2: sign of M_2 <= 0 ...
-    False
+    >>> root_function(4, 2, 0, 0, digits=15) < 0  # s = 2: M_2 <= 0 (Sec. IV B)
+    True
     """
     digits = check_digits(digits)
     P = _params(d, lam, r)
@@ -362,10 +362,13 @@ def root_function_quad(sigma: object, d: object, lam: object, r: object, *, digi
     """G(s) by direct quadrature of the angular average, Eq. (root).
 
     An independent cross-check of :func:`root_function`: no 2F1 and no Gamma
-    function, only ``alpha``, ``beta`` (Eq. (sp)) and the angular measure
-    (Eq. (g)) with ``mu = sin^2 t``, which turns the weight
-    ``mu^(-1/2) (1-mu)^((d-3)/2) dmu`` into ``2 cos^(d-2) t dt``.  Slow;
-    meant for tests at moderate ``digits`` and ``d`` (up to ~50).
+    function, only ``alpha``, ``beta`` (Eq. (sp)) and the angular weight
+    ``mu^(-1/2) (1-mu)^((d-3)/2)`` of Eq. (g).  The two endpoint
+    singularities are removed by substitution: ``mu = x^2`` on ``[0, 1/2]``
+    (weight ``2 (1 - x^2)^((d-3)/2) dx``) and ``1 - mu = w^(2/(d-1))`` on
+    ``[1/2, 1]`` (weight ``2/(d-1) mu^(-1/2) dw``), after which both integrands are
+    smooth enough for tanh-sinh quadrature.  Slow; meant for tests at
+    moderate ``digits``.
 
     Examples
     --------
@@ -385,16 +388,24 @@ def root_function_quad(sigma: object, d: object, lam: object, r: object, *, digi
     def average(dps: int) -> mpmath.mpf:
         with mpmath.workdps(dps + GUARD):
             p, lam_, d_ = to_mpf(P.p), to_mpf(P.lam), to_mpf(P.d)
-            cut = [0, mpmath.pi / 2] if d_ < 8 else [0, 1 / mpmath.sqrt(d_), 4 / mpmath.sqrt(d_), mpmath.pi / 2]
+            k = 2 / (d_ - 1)
+            w_max = mpmath.mpf(2) ** (-1 / k)
 
-            def weight(t):
-                return mpmath.cos(t) ** (d_ - 2) * mpmath.sin(t) ** lam_
+            def both(mu):  # (numerator, denominator) integrands of Eq. (root)
+                weight = mu ** (lam_ / 2)
+                return (alpha(mu, p) ** s + beta(mu, p) ** s - 1) * weight, weight
 
-            def integrand(t):
-                mu = mpmath.sin(t) ** 2
-                return (alpha(mu, p) ** s + beta(mu, p) ** s - 1) * weight(t)  # Eq. (root)
+            def part(i):
+                low = mpmath.quad(
+                    lambda x: 2 * (1 - x * x) ** ((d_ - 3) / 2) * both(x * x)[i],
+                    [0, 1 / mpmath.sqrt(2)],
+                )
+                high = mpmath.quad(
+                    lambda w: k * both(1 - w**k)[i] / mpmath.sqrt(1 - w**k), [0, w_max]
+                )
+                return low + high
 
-            return mpmath.quad(integrand, cut) / mpmath.quad(weight, cut)
+            return part(0) / part(1)
 
     return _two_precisions(average, digits, "root_function_quad")
 
@@ -458,9 +469,9 @@ def quasi_elastic_kappa(d: object, lam: object, *, digits: int = 30) -> mpmath.m
         with mpmath.workdps(dps + extra):
             d_, lam_ = to_mpf(P.d), to_mpf(P.lam)
             c1 = to_mpf((P.d + P.lam) / 2 + 1)
-            den = (lam_ + 1) * (mpmath.digamma(c1) - mpmath.digamma((lam_ + 3) / 2)) + (
-                d_ - 1
-            ) * (mpmath.digamma(c1) - mpmath.digamma((d_ + 1) / 2))
+            den = (lam_ + 1) * (mpmath.digamma(c1) - mpmath.digamma((lam_ + 3) / 2)) + (d_ - 1) * (
+                mpmath.digamma(c1) - mpmath.digamma((d_ + 1) / 2)
+            )
             return 2 * (lam_ + 1) / den
 
     return _two_precisions(kappa, digits, "quasi_elastic_kappa")
@@ -573,7 +584,7 @@ def sigma_enclosure(d: object, lam: object, r: object, *, digits: int = 30) -> E
         half = center * mpmath.mpf(10) ** (-digits) * mpmath.mpf("0.45")
         lower, upper = center - half, center + half  # exact binary numbers
     shift = P.d + P.lam
-    for attempt in range(6):
+    for _ in range(6):
         with arb_workdps(dps):
             g_lo = eq.arb(to_arb(lower) - to_arb(shift))
             g_hi = eq.arb(to_arb(upper) - to_arb(shift))

@@ -58,14 +58,16 @@ class ParameterError(ValueError):
     'r = 1 is out of range: allowed 0 <= r < 1'
     """
 
-    def __init__(self, name: str, value: object, allowed: str, reason: str = "") -> None:
+    def __init__(
+        self, name: str, value: object, allowed: str, reason: str = "", *, kind: str = "range"
+    ) -> None:
         self.name = name
         self.value = value
         self.allowed = allowed
         self.reason = reason
-        message = f"{name} = {value!r} is out of range: allowed {allowed}"
-        if isinstance(value, str):
-            message = f"{name} = {value!r} is not valid: allowed {allowed}"
+        shown = value if isinstance(value, str) else repr(value)
+        what = "is out of range" if kind == "range" else "is not a number"
+        message = f"{name} = {shown} {what}: allowed {allowed}"
         if reason:
             message += f" ({reason})"
         super().__init__(message)
@@ -102,19 +104,23 @@ def exact(value: object, name: str) -> Fraction:
     Fraction(1, 3)
     """
     allowed = "a finite real number (int, float, Fraction, mpf or decimal string)"
+
+    def refuse() -> ParameterError:
+        return ParameterError(name, value, allowed, kind="type")
+
     if isinstance(value, bool):
-        raise ParameterError(name, value, allowed)
+        raise refuse()
     if isinstance(value, Fraction):
         return value
     if isinstance(value, numbers.Integral):
         return Fraction(int(value))
     if isinstance(value, float):
         if not math.isfinite(value):
-            raise ParameterError(name, value, allowed)
+            raise refuse()
         return Fraction(value)
     if isinstance(value, mpmath.mpf):
         if not mpmath.isfinite(value):
-            raise ParameterError(name, value, allowed)
+            raise refuse()
         man, exp = value.man_exp
         return Fraction(int(man)) * Fraction(2) ** int(exp)
     if isinstance(value, numbers.Rational):
@@ -126,16 +132,16 @@ def exact(value: object, name: str) -> Fraction:
                 return Fraction(text)
             except (ValueError, ZeroDivisionError):
                 pass
-        raise ParameterError(name, value, allowed)
+        raise refuse()
     if isinstance(value, numbers.Real):
         try:
             as_float = float(value)
         except (TypeError, ValueError):
-            raise ParameterError(name, value, allowed) from None
+            raise refuse() from None
         if not math.isfinite(as_float):
-            raise ParameterError(name, value, allowed)
+            raise refuse()
         return Fraction(as_float)
-    raise ParameterError(name, value, allowed)
+    raise refuse()
 
 
 def check_digits(digits: object) -> int:
@@ -158,7 +164,7 @@ def check_digits(digits: object) -> int:
     """
     allowed = f"an integer from 1 to {MAX_DIGITS}"
     if isinstance(digits, bool) or not isinstance(digits, numbers.Integral):
-        raise ParameterError("digits", digits, allowed)
+        raise ParameterError("digits", digits, allowed, kind="type")
     if not 1 <= int(digits) <= MAX_DIGITS:
         raise ParameterError("digits", digits, allowed)
     return int(digits)

@@ -8,6 +8,7 @@ result that cannot be verified raises :class:`VerificationError`.
 
 from __future__ import annotations
 
+import decimal
 import math
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -19,6 +20,7 @@ import mpmath
 __all__ = [
     "VerificationError",
     "arb_workdps",
+    "decimal_outward",
     "fraction_digits",
     "to_arb",
     "to_mpf",
@@ -105,3 +107,24 @@ def fraction_digits(x: Fraction) -> int:
     # log10 of a Fraction without overflow: difference of integer logs.
     value = math.log10(x.denominator) - math.log10(x.numerator)
     return max(0, math.ceil(value))
+
+
+def decimal_outward(x: mpmath.mpf, digits: int, direction: str) -> str:
+    """Decimal string of ``x`` with ``digits`` significant digits, rounded outward.
+
+    ``direction`` is ``"down"`` (the string is <= x) or ``"up"`` (>= x), so
+    that printed endpoints of an enclosure still enclose.
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> x = mpmath.mpf(2) / 3
+    >>> decimal_outward(x, 5, "down"), decimal_outward(x, 5, "up")
+    ('0.66666', '0.66667')
+    """
+    man, exp = x.man_exp
+    value = Fraction(int(man)) * Fraction(2) ** int(exp)
+    rounding = {"down": decimal.ROUND_FLOOR, "up": decimal.ROUND_CEILING}[direction]
+    ctx = decimal.Context(prec=digits, rounding=rounding, Emax=10**9, Emin=-(10**9))
+    result = ctx.divide(decimal.Decimal(value.numerator), decimal.Decimal(value.denominator))
+    return format(result, "f") if abs(result.adjusted()) < 30 else str(result)

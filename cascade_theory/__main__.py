@@ -1,0 +1,7 @@
+"""``python -m cascade_theory`` runs the command line."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

@@ -1,0 +1,222 @@
+"""Command-line interface: ``cascade-theory sigma | verify | bench``.
+
+Bad input exits with status 2 and one line on stderr; an unverifiable result
+exits with status 1 and one line on stderr; nothing prints a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+import mpmath
+
+from . import __version__
+from .params import ParameterError
+from .precision import VerificationError, decimal_outward
+
+__all__ = ["main"]
+
+
+class _UsageError(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, no usage dump
+        raise _UsageError(f"{self.prog}: {message}")
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="cascade-theory",
+        description="Power-law velocity distributions in granular gases: exact, verified numbers.",
+    )
+    parser.add_argument("--version", action="version", version=f"cascade-theory {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p_sigma = sub.add_parser("sigma", help="the tail exponent sigma(d, lam, r)")
+    p_sigma.add_argument("--d", required=True, help="spatial dimension, real d >= 1")
+    p_sigma.add_argument("--lam", required=True, help="homogeneity index, 0 <= lam <= 1")
+    p_sigma.add_argument(
+        "--r", required=True, help="restitution coefficient, 0 <= r < 1 (exact decimal)"
+    )
+    p_sigma.add_argument("--digits", default="30", help="significant digits (default 30)")
+    p_sigma.add_argument(
+        "--certified", action="store_true", help="also prove an enclosure with Arb"
+    )
+    p_sigma.add_argument("--json", action="store_true", help="print JSON")
+
+    p_verify = sub.add_parser("verify", help="check the paper's claims (the claims ledger)")
+    p_verify.add_argument("--json", action="store_true", help="print JSON")
+
+    p_bench = sub.add_parser("bench", help="what accuracy costs: timing benchmarks")
+    p_bench.add_argument("topics", nargs="*", default=["sigma"], help="topics (sigma)")
+    p_bench.add_argument("--digits", default=None, help="comma-separated list of digits")
+    p_bench.add_argument("--quick", action="store_true", help="small sizes only")
+    p_bench.add_argument("--max", action="store_true", help="include 5000 digits")
+    p_bench.add_argument("--json", action="store_true", help="print JSON")
+    return parser
+
+
+def _int_arg(name: str, text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise ParameterError(name, text, "an integer") from None
+
+
+def _cmd_sigma(args: argparse.Namespace) -> int:
+    from .exponent import sigma, sigma_bounds, sigma_enclosure
+    from .params import Params, check_digits
+
+    digits = check_digits(_int_arg("digits", args.digits))
+    P = Params(args.d, args.lam, args.r)
+    value = sigma(P, None, None, digits=digits)
+    text = mpmath.nstr(value, digits, strip_zeros=False)
+    lo, hi = sigma_bounds(P.d, P.lam)
+    enc = sigma_enclosure(P, None, None, digits=digits) if args.certified else None
+    if args.json:
+        out = {"d": args.d, "lam": args.lam, "r": args.r, "digits": digits, "sigma": text}
+        if enc is not None:
+            out["lower"] = decimal_outward(enc.lower, digits + 5, "down")
+            out["upper"] = decimal_outward(enc.upper, digits + 5, "up")
+        print(json.dumps(out))
+        return 0
+    print(f"sigma(d={args.d}, lam={args.lam}, r={args.r}) = {text}")
+    print(f"bounds: {_frac(lo)} <= sigma <= {_frac(hi)}")
+    if enc is not None:
+        lower = decimal_outward(enc.lower, digits + 5, "down")
+        upper = decimal_outward(enc.upper, digits + 5, "up")
+        print(f"certified: {lower} <= sigma <= {upper}  ({enc.method})")
+    return 0
+
+
+def _frac(x) -> str:
+    return str(x.numerator) if x.denominator == 1 else f"{x} = {float(x):g}"
+
+
+def _cmd_verify(args: argparse.Namespace) -> int:
+    from .claims import check_all
+
+    if args.json:
+        claims = check_all()
+    else:
+        from rich.progress import Progress
+
+        with Progress(transient=True, console=_console(stderr=True)) as bar:
+            task = bar.add_task("checking claims", total=None)
+            claims = check_all(progress=lambda cid: bar.update(task, description=cid))
+    summary = {
+        s: sum(c.status == s for c in claims) for s in ("agrees", "disagrees", "unverifiable")
+    }
+    summary["total"] = len(claims)
+    if args.json:
+        print(json.dumps({"claims": [c.as_dict() for c in claims], "summary": summary}, indent=1))
+        return 0
+    from rich.table import Table
+
+    table = Table(title="Claims of the paper, checked independently", show_lines=True)
+    for col in ("id", "section", "status", "paper", "computed"):
+        table.add_column(col, overflow="fold")
+    style = {"agrees": "green", "disagrees": "bold red", "unverifiable": "yellow"}
+    for c in sorted(claims, key=lambda c: c.status != "disagrees"):
+        table.add_row(
+            c.id, c.section, f"[{style[c.status]}]{c.status}[/]", c.seed_value or "", c.computed
+        )
+    console = _console()
+    console.print(table)
+    for c in claims:
+        if c.status == "disagrees":
+            console.print(f"[bold red]{c.id}[/]: {c.explanation}")
+    console.print(
+        f"{summary['agrees']} agree, {summary['disagrees']} disagree, "
+        f"{summary['unverifiable']} unverifiable, of {summary['total']} claims"
+    )
+    return 0
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from .bench import bench_sigma
+
+    unknown = [t for t in args.topics if t != "sigma"]
+    if unknown:
+        raise ParameterError("topic", unknown[0], "one of: sigma")
+    if args.digits:
+        digits = tuple(_int_arg("digits", x) for x in args.digits.split(","))
+    elif args.quick:
+        digits = (15, 50, 200)
+    else:
+        digits = (15, 50, 200, 1000) + ((5000,) if args.max else ())
+    findroot_at = tuple(x for x in digits if x == 1000)
+    rows = bench_sigma(digits, findroot_at=findroot_at)
+    import os
+    import platform
+
+    machine = {
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "cpus": os.cpu_count(),
+    }
+    if args.json:
+        print(json.dumps({"rows": rows, "machine": machine}, indent=1))
+        return 0
+    from rich.table import Table
+
+    table = Table(title="sigma(3, 1, 0): time against digits")
+    for col in (
+        "digits",
+        "sigma [s]",
+        "eval [s]",
+        "sigma/eval",
+        "enclosure [s]",
+        "enc/sigma",
+        "findroot/sigma",
+    ):
+        table.add_column(col, justify="right")
+    for row in rows:
+        fr = row.get("findroot_over_sigma")
+        table.add_row(
+            str(row["digits"]),
+            f"{row['seconds']:.3g}",
+            f"{row['eval_seconds']:.3g}",
+            f"{row['sigma_over_eval']:.2f}",
+            f"{row['enclosure_seconds']:.3g}",
+            f"{row['enclosure_over_sigma']:.2f}",
+            f"{fr:.1f}" if fr is not None else "",
+        )
+    _console().print(table)
+    return 0
+
+
+def _console(stderr: bool = False):
+    from rich.console import Console
+
+    return Console(stderr=stderr, width=140)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    parser = _build_parser()
+    try:
+        args = parser.parse_args(argv)
+        handler = {"sigma": _cmd_sigma, "verify": _cmd_verify, "bench": _cmd_bench}[args.command]
+        return handler(args)
+    except _UsageError as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    except ParameterError as exc:
+        print(f"cascade-theory: error: {exc}", file=sys.stderr)
+        return 2
+    except VerificationError as exc:
+        print(f"cascade-theory: not verified: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("cascade-theory: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,95 @@
+import json
+import subprocess
+import sys
+
+import mpmath
+import pytest
+
+
+def run(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "cascade_theory", *args], capture_output=True, text=True, timeout=300
+    )
+
+
+def test_sigma_human():
+    out = run("sigma", "--d", "3", "--lam", "1", "--r", "0", "--digits", "12")
+    assert out.returncode == 0, out.stderr
+    assert "5.23365261444" in out.stdout  # Sec. V prints 5.23365
+    assert "bounds: 5 <= sigma <= 6" in out.stdout
+
+
+def test_sigma_json_certified():
+    out = run(
+        "sigma", "--d", "2", "--lam", "0", "--r", "0", "--digits", "25", "--certified", "--json"
+    )
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert set(data) == {"d", "lam", "r", "digits", "sigma", "lower", "upper"}
+    assert data["digits"] == 25
+    digits = data["sigma"].replace(".", "").lstrip("0")
+    assert len(digits) == 25
+    with mpmath.workdps(40):
+        assert mpmath.mpf(data["lower"]) <= mpmath.mpf(data["sigma"]) <= mpmath.mpf(
+            data["upper"]
+        ) or (abs(mpmath.mpf(data["sigma"]) - mpmath.mpf(data["lower"])) < mpmath.mpf(10) ** -24)
+        assert abs(mpmath.mpf(data["sigma"]) - mpmath.mpf("3.19520")) < 1e-5  # Sec. V
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["sigma", "--d", "2", "--lam", "1", "--r", "1"], "r = 1"),
+        (["sigma", "--d", "0.5", "--lam", "1", "--r", "0"], "d = 0.5"),
+        (["sigma", "--d", "2", "--lam", "nan", "--r", "0"], "lam = nan"),
+        (["sigma", "--d", "2", "--lam", "1", "--r", "0", "--digits", "0"], "digits = 0"),
+        (["sigma", "--d", "2", "--lam", "1", "--r", "0", "--digits", "x"], "digits = x"),
+        (["sigma", "--d", "2"], "required"),
+        (["nonsense"], "invalid choice"),
+        (["bench", "nothing"], "topic"),
+    ],
+)
+def test_bad_input_exit_2_one_line(args, needle):
+    out = run(*args)
+    assert out.returncode == 2
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1, out.stderr
+    assert needle in lines[0]
+    assert "Traceback" not in out.stderr
+    assert out.stdout == ""
+
+
+def test_verify_json():
+    out = run("verify", "--json")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    keys = {
+        "id",
+        "section",
+        "statement",
+        "seed_value",
+        "computed",
+        "status",
+        "method",
+        "explanation",
+    }
+    assert all(set(c) == keys for c in data["claims"])
+    assert data["summary"]["total"] == len(data["claims"])
+    by_id = {c["id"]: c for c in data["claims"]}
+    assert by_id["sigma-hs-2d"]["status"] == "disagrees"
+    assert by_id["sigma-hs-3d"]["status"] == "agrees"
+
+
+def test_verify_human_table():
+    out = run("verify")
+    assert out.returncode == 0, out.stderr
+    assert "disagrees" in out.stdout and "sigma-hs-2d" in out.stdout
+
+
+def test_bench_json_quick_smoke():
+    out = run("bench", "sigma", "--digits", "15,30", "--json")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert [row["digits"] for row in data["rows"]] == [15, 30]
+    assert all(row["seconds"] > 0 and row["quantity"] == "sigma" for row in data["rows"])
+    assert "machine" in data

@@ -1,0 +1,46 @@
+from fractions import Fraction
+
+import mpmath
+import pytest
+
+from cascade_theory import ParameterError, quasi_elastic_kappa, sigma, sigma_quasi_elastic
+from cascade_theory.precision import to_mpf
+
+
+def test_kappa_closed_form_3d_hard_spheres():
+    # c = (d + lam)/2 = 2: psi(3) - psi(2) = 1/2, so kappa = 2 (lam+1) / [2 * 1/2 + 2 * 1/2] = 2.
+    assert abs(quasi_elastic_kappa(3, 1, digits=40) - 2) < mpmath.mpf(10) ** -40
+
+
+def test_kappa_closed_form_2d_maxwell():
+    # d = 2, lam = 0: c + 1 = 2 and (lam+3)/2 = (d+1)/2 = 3/2; psi(2) = 1 - gamma and
+    # psi(3/2) = 2 - gamma - 2 ln 2, so kappa = 2 / (2 (2 ln 2 - 1)) = 1 / (2 ln 2 - 1).
+    with mpmath.workdps(50):
+        ref = 1 / (2 * mpmath.log(2) - 1)
+    assert abs(quasi_elastic_kappa(2, 0, digits=40) - ref) < mpmath.mpf(10) ** -39
+
+
+@pytest.mark.parametrize(("d", "lam"), [(2, 1), (3, 0), ("1.5", "0.5"), (10, 1), (2, 0)])
+def test_remainder_is_quadratic(d, lam):
+    # (sigma - leading) / (1 - r)^2 must tend to a constant: compare 1 - r = 1e-4 and 1e-5.
+    ratios = []
+    for e in (Fraction(1, 10**4), Fraction(1, 10**5), Fraction(1, 10**6)):
+        exact = sigma(d, lam, 1 - e, digits=40)
+        approx = sigma_quasi_elastic(d, lam, 1 - e, digits=40)
+        with mpmath.workdps(40):
+            ratios.append((exact - approx) / to_mpf(e) ** 2)
+    # a constant plus O(1 - r) (or O((1-r)^(d-1)) for d < 2): successive ratios converge.
+    assert abs(ratios[1] - ratios[2]) < 0.2 * abs(ratios[0] - ratios[1]) + 1e-12
+    assert abs(ratios[2]) < 100
+
+
+def test_kappa_diverges_as_d_to_one():
+    k1 = quasi_elastic_kappa("1.001", 1, digits=20)
+    k2 = quasi_elastic_kappa("1.0001", 1, digits=20)
+    with mpmath.workdps(20):
+        assert abs(k2 / k1 - 10) < 0.05  # kappa ~ const / (d - 1)
+
+
+def test_kappa_refuses_d_one():
+    with pytest.raises(ParameterError, match="diverges"):
+        quasi_elastic_kappa(1, 0)
