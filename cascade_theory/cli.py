@@ -168,10 +168,10 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     table = Table(title="sigma(3, 1, 0): time against digits")
     for col in (
         "digits",
-        "sigma [s]",
-        "eval [s]",
+        "sigma (s)",
+        "eval (s)",
         "sigma/eval",
-        "enclosure [s]",
+        "enclosure (s)",
         "enc/sigma",
         "findroot/sigma",
     ):
