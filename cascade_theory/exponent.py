@@ -462,7 +462,7 @@ def quasi_elastic_kappa(d: object, lam: object, *, digits: int = 30) -> mpmath.m
     digits = check_digits(digits)
     P = Params(d, lam, 0)
     if P.d == 1:
-        raise_kappa_at_d1(d)
+        _refuse_kappa_at_d1(d)
 
     def kappa(dps: int) -> mpmath.mpf:
         extra = fraction_digits(P.d - 1) if P.d < 2 else 0
@@ -477,7 +477,7 @@ def quasi_elastic_kappa(d: object, lam: object, *, digits: int = 30) -> mpmath.m
     return _two_precisions(kappa, digits, "quasi_elastic_kappa")
 
 
-def raise_kappa_at_d1(d: object) -> None:
+def _refuse_kappa_at_d1(d: object) -> None:
     """Refuse d = 1 for kappa: it diverges there (non-commuting limits)."""
     raise ParameterError(
         "d",

@@ -30,9 +30,11 @@ def test_sigma_json_certified():
     digits = data["sigma"].replace(".", "").lstrip("0")
     assert len(digits) == 25
     with mpmath.workdps(40):
-        assert mpmath.mpf(data["lower"]) <= mpmath.mpf(data["sigma"]) <= mpmath.mpf(
-            data["upper"]
-        ) or (abs(mpmath.mpf(data["sigma"]) - mpmath.mpf(data["lower"])) < mpmath.mpf(10) ** -24)
+        lower, upper = mpmath.mpf(data["lower"]), mpmath.mpf(data["upper"])
+        value = mpmath.mpf(data["sigma"])
+        assert lower < upper and (upper - lower) / lower <= mpmath.mpf(10) ** -25
+        # the 25-digit string is within rounding (half a unit in the 25th digit) of the interval
+        assert lower - mpmath.mpf(10) ** -24 <= value <= upper + mpmath.mpf(10) ** -24
         assert abs(mpmath.mpf(data["sigma"]) - mpmath.mpf("3.19520")) < 1e-5  # Sec. V
 
 
