@@ -8,6 +8,8 @@ The ledger reports; it never bends a computation towards a printed value.
 Statuses
 --------
 ``agrees``        the computation confirms the statement;
+``qualified``     it holds, but only with a qualification the paper omits (a non-strict
+                  inequality called strict, an equality case left out, a condition);
 ``disagrees``     the computation contradicts it (the explanation says how);
 ``unverifiable``  no independent check is possible here.
 """
@@ -27,7 +29,7 @@ from .precision import to_mpf
 
 __all__ = ["STATUSES", "Claim", "check_all", "claim_ids", "printed_value_status"]
 
-STATUSES = ("agrees", "disagrees", "unverifiable")
+STATUSES = ("agrees", "qualified", "disagrees", "unverifiable")
 
 
 @dataclass(frozen=True)
@@ -157,8 +159,8 @@ def _bounds() -> Claim:
         f"bound {mpmath.nstr(worst_low, 4)}, to the upper {mpmath.nstr(worst_high, 4)}",
         "agrees" if ok else "disagrees",
         "Arb-certified enclosures (15 digits) on a grid of d, lam, r",
-        "A grid cannot prove a bound; the proof follows from the signs of M_s (Sec. IV B), "
-        "which the symbolic layer proves. The upper margin shrinks like kappa (1 - r).",
+        "A grid cannot prove a bound; the proof is the ledger entry sym-bounds-derivation "
+        "(from the proved signs of M_s). The upper margin shrinks like kappa (1 - r).",
     )
 
 
@@ -302,3 +304,34 @@ def _monotone() -> Claim:
         "Eq. (main) at 20 digits on a 5 x 5 x 5 grid (evidence, not a proof)",
         "Checked on a grid only; hypothesis tests probe random points.",
     )
+
+
+# ------------------------------------------------- the symbolic suite -------
+def _symbolic_claim(did: str) -> Claim:
+    from .symbolic import prove
+
+    result = prove(did)
+    if result.status == "failed":
+        status = "unverifiable"
+    else:
+        status = "qualified" if result.qualification else "agrees"
+    return Claim(
+        f"sym-{did}",
+        result.section,
+        result.paper,
+        None,
+        result.shown,
+        status,
+        f"{result.method} ({result.status}, {result.seconds:.2f} s)",
+        result.qualification or result.note or "Holds as stated.",
+    )
+
+
+def _register_symbolic() -> None:
+    from .symbolic import derivation_ids
+
+    for did in derivation_ids():
+        _claim(f"sym-{did}")(lambda did=did: _symbolic_claim(did))
+
+
+_register_symbolic()

@@ -1,4 +1,4 @@
-"""Command-line interface: ``cascade-theory sigma | verify | bench``.
+"""Command-line interface: ``cascade-theory sigma | verify | prove | bench``.
 
 Bad input exits with status 2 and one line on stderr; an unverifiable result
 exits with status 1 and one line on stderr; nothing prints a traceback.
@@ -51,6 +51,9 @@ def _build_parser() -> argparse.ArgumentParser:
 
     p_verify = sub.add_parser("verify", help="check the paper's claims (the claims ledger)")
     p_verify.add_argument("--json", action="store_true", help="print JSON")
+
+    p_prove = sub.add_parser("prove", help="the symbolic suite: proofs and certified signs")
+    p_prove.add_argument("--json", action="store_true", help="print JSON")
 
     p_bench = sub.add_parser("bench", help="what accuracy costs: timing benchmarks")
     p_bench.add_argument("topics", nargs="*", default=["sigma"], help="topics (sigma)")
@@ -110,7 +113,8 @@ def _cmd_verify(args: argparse.Namespace) -> int:
             task = bar.add_task("checking claims", total=None)
             claims = check_all(progress=lambda cid: bar.update(task, description=cid))
     summary = {
-        s: sum(c.status == s for c in claims) for s in ("agrees", "disagrees", "unverifiable")
+        s: sum(c.status == s for c in claims)
+        for s in ("agrees", "qualified", "disagrees", "unverifiable")
     }
     summary["total"] = len(claims)
     if args.json:
@@ -121,7 +125,12 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     table = Table(title="Claims of the paper, checked independently", show_lines=True)
     for col in ("id", "section", "status", "paper", "computed"):
         table.add_column(col, overflow="fold")
-    style = {"agrees": "green", "disagrees": "bold red", "unverifiable": "yellow"}
+    style = {
+        "agrees": "green",
+        "qualified": "cyan",
+        "disagrees": "bold red",
+        "unverifiable": "yellow",
+    }
     for c in sorted(claims, key=lambda c: c.status != "disagrees"):
         table.add_row(
             c.id, c.section, f"[{style[c.status]}]{c.status}[/]", c.seed_value or "", c.computed
@@ -131,11 +140,52 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     for c in claims:
         if c.status == "disagrees":
             console.print(f"[bold red]{c.id}[/]: {c.explanation}")
+    for c in claims:
+        if c.status == "qualified":
+            console.print(f"[cyan]{c.id}[/] (qualified): {c.explanation}")
     console.print(
-        f"{summary['agrees']} agree, {summary['disagrees']} disagree, "
+        f"{summary['agrees']} agree, {summary['qualified']} hold with a qualification, "
+        f"{summary['disagrees']} disagree, "
         f"{summary['unverifiable']} unverifiable, of {summary['total']} claims"
     )
     return 0
+
+
+def _cmd_prove(args: argparse.Namespace) -> int:
+    from .symbolic import prove_all
+
+    if args.json:
+        results = prove_all()
+    else:
+        from rich.progress import Progress
+
+        with Progress(transient=True, console=_console(stderr=True)) as bar:
+            task = bar.add_task("proving", total=None)
+            results = prove_all(progress=lambda did: bar.update(task, description=did))
+    failed = sum(r.status == "failed" for r in results)
+    total = sum(r.seconds for r in results)
+    if args.json:
+        summary = {s: sum(r.status == s for r in results) for s in ("proved", "certified")}
+        summary |= {"failed": failed, "seconds": total}
+        print(json.dumps({"results": [r.as_dict() for r in results], "summary": summary}, indent=1))
+        return 1 if failed else 0
+    from rich.table import Table
+
+    table = Table(title="Symbolic suite (sympy proofs, Arb-certified signs)", show_lines=True)
+    for col in ("id", "section", "status", "time (s)", "shown"):
+        table.add_column(col, overflow="fold")
+    style = {"proved": "green", "certified": "green", "checked": "cyan", "failed": "bold red"}
+    for r in results:
+        table.add_row(
+            r.id, r.section, f"[{style[r.status]}]{r.status}[/]", f"{r.seconds:.2f}", r.shown
+        )
+    console = _console()
+    console.print(table)
+    for r in results:
+        if r.qualification:
+            console.print(f"[cyan]{r.id}[/]: {r.qualification}")
+    console.print(f"{len(results) - failed} of {len(results)} established in {total:.1f} s")
+    return 1 if failed else 0
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
@@ -202,7 +252,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = _build_parser()
     try:
         args = parser.parse_args(argv)
-        handler = {"sigma": _cmd_sigma, "verify": _cmd_verify, "bench": _cmd_bench}[args.command]
+        handler = {
+            "sigma": _cmd_sigma,
+            "verify": _cmd_verify,
+            "prove": _cmd_prove,
+            "bench": _cmd_bench,
+        }[args.command]
         return handler(args)
     except _UsageError as exc:
         print(str(exc), file=sys.stderr)

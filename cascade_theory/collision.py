@@ -15,17 +15,97 @@ uniform, so ``mu`` has the density of Eq. (g),
 
 a Beta(1/2, (d-1)/2) distribution, which tends to a point mass at
 ``mu = 1`` (head-on collisions) as ``d -> 1``.
+
+One definition
+--------------
+``alpha`` and ``beta`` are not typed in: :func:`stretching_expressions`
+derives them with sympy from the collision rule, Eq. (rule), with the slow
+particle at rest, and the numeric functions (:func:`alpha`, :func:`beta` for
+mpmath, :func:`alpha_np`, :func:`beta_np` for numpy) are generated from those
+expressions by ``sympy.lambdify``.  Sympy is imported on first use only.
 """
 
 from __future__ import annotations
 
+import functools
+
 import mpmath
 
-__all__ = ["alpha", "angular_weight", "beta", "m_s"]
+__all__ = [
+    "alpha",
+    "alpha_np",
+    "angular_weight",
+    "beta",
+    "beta_np",
+    "collision_symbols",
+    "m_s",
+    "stretching_expressions",
+]
+
+
+@functools.cache
+def collision_symbols():
+    """The sympy symbols ``(mu, p)`` of the stretching parameters (both non-negative).
+
+    Examples
+    --------
+    >>> collision_symbols()
+    (mu, p)
+    """
+    import sympy
+
+    return sympy.Symbol("mu", nonnegative=True), sympy.Symbol("p", nonnegative=True)
+
+
+@functools.cache
+def stretching_expressions():
+    """Derive ``(alpha, beta)`` as sympy expressions from the collision rule, Eq. (rule).
+
+    The energetic particle has unit velocity ``u1``, the slow one is at rest
+    (``u2 = 0``, the limit behind Eq. (be-a)).  Everything happens in the plane
+    of ``u1`` and the impact direction ``n``, so ``n = (1, 0)`` and
+    ``u1 = (mu^(1/2), (1 - mu)^(1/2))``.  Eq. (rule) gives ``v1``, momentum
+    conservation ``v2 = u1 + u2 - v1``; the speeds are ``|v2| = alpha`` and
+    ``|v1| = beta``.  The square root of ``|v2|^2 = (1 - p)^2 mu`` is taken with
+    ``w = 1 - p >= 0`` as the symbol, so that no sign is assumed by hand.
+
+    Returns
+    -------
+    tuple of sympy.Expr
+        ``(alpha, beta)`` in the symbols of :func:`collision_symbols`.
+
+    Examples
+    --------
+    >>> stretching_expressions()
+    (sqrt(mu)*(1 - p), sqrt(mu*(p**2 - 1) + 1))
+    """
+    import sympy
+
+    mu, p = collision_symbols()
+    w = sympy.Symbol("w", nonnegative=True)  # w = 1 - p on 0 <= p <= 1
+    n = sympy.Matrix([1, 0])
+    u1 = sympy.Matrix([sympy.sqrt(mu), sympy.sqrt(1 - mu)])
+    u2 = sympy.zeros(2, 1)
+    v1 = u1 - w * ((u1 - u2).dot(n)) * n  # Eq. (rule), 1 - p = w
+    v2 = u1 + u2 - v1  # momentum conservation
+    alpha_w = sympy.sqrt(sympy.factor(sympy.expand(v2.dot(v2))))  # = w mu^(1/2)
+    beta2 = sympy.expand(v1.dot(v1).subs(w, 1 - p))  # = 1 - (1 - p^2) mu
+    alpha = alpha_w.subs(w, 1 - p)  # Eq. (sp a)
+    beta = sympy.sqrt(sympy.collect(beta2, mu))  # Eq. (sp b)
+    return alpha, beta
+
+
+@functools.cache
+def _lambdified(which: int, module: str):
+    import sympy
+
+    return sympy.lambdify(collision_symbols(), stretching_expressions()[which], module)
 
 
 def alpha(mu, p):
-    """Stretching parameter ``alpha = (1 - p) mu^(1/2)`` (Eq. (sp)).
+    """Stretching parameter ``alpha = (1 - p) mu^(1/2)`` (Eq. (sp)), in mpmath.
+
+    Generated from :func:`stretching_expressions`.
 
     Examples
     --------
@@ -33,11 +113,13 @@ def alpha(mu, p):
     >>> alpha(mpmath.mpf(1), mpmath.mpf(0.5))
     mpf('0.5')
     """
-    return (1 - p) * mpmath.sqrt(mu)  # Eq. (sp)
+    return _lambdified(0, "mpmath")(mu, p)  # Eq. (sp)
 
 
 def beta(mu, p):
-    """Stretching parameter ``beta = [1 - (1 - p^2) mu]^(1/2)`` (Eq. (sp)).
+    """Stretching parameter ``beta = [1 - (1 - p^2) mu]^(1/2)`` (Eq. (sp)), in mpmath.
+
+    Generated from :func:`stretching_expressions`.
 
     Examples
     --------
@@ -45,11 +127,35 @@ def beta(mu, p):
     >>> beta(mpmath.mpf(1), mpmath.mpf(0.5))
     mpf('0.5')
     """
-    return mpmath.sqrt(1 - (1 - p * p) * mu)  # Eq. (sp)
+    return _lambdified(1, "mpmath")(mu, p)  # Eq. (sp)
+
+
+def alpha_np(mu, p):
+    """Vectorised ``alpha`` (Eq. (sp)) on numpy arrays, from the same expression.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> alpha_np(np.array([0.25, 1.0]), 0.5)
+    array([0.25, 0.5 ])
+    """
+    return _lambdified(0, "numpy")(mu, p)  # Eq. (sp)
+
+
+def beta_np(mu, p):
+    """Vectorised ``beta`` (Eq. (sp)) on numpy arrays, from the same expression.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> beta_np(np.array([0.0, 1.0]), 0.5)
+    array([1. , 0.5])
+    """
+    return _lambdified(1, "numpy")(mu, p)  # Eq. (sp)
 
 
 def m_s(s, mu, p):
-    """``M_s(alpha, beta) = alpha^s + beta^s - 1`` (Sec. IV B).
+    """``M_s(alpha, beta) = alpha^s + beta^s - 1`` (Sec. IV B), in mpmath.
 
     Examples
     --------
