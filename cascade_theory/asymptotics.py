@@ -42,6 +42,7 @@ __all__ = [
     "one_minus_phi_saddle",
     "small_x_fit",
     "tail_ratio",
+    "x_at_level",
 ]
 
 
@@ -196,7 +197,7 @@ def small_x_fit(lam: object = 1, ks=(20, 30, 40, 60, 80, 100, 140, 200), *, digi
 
 
 def lam0_tail_exponent(c: object, p: object = "1/2", *, digits: int = 30) -> mpmath.mpf:
-    """The algebraic tail ``phi ~ x^-sigma`` for ``lam = 0``: ``c sigma = 1 - p^(sigma+1) - q^(sigma+1)``.
+    """The ``lam = 0`` tail ``phi ~ x^-sigma``: ``c sigma = 1 - p^(sigma+1) - q^(sigma+1)``.
 
     The right side over ``sigma`` decreases from the entropy
     ``-(p ln p + q ln q)`` at ``sigma -> 0`` to 0, so there is one root for
@@ -239,3 +240,26 @@ def lam0_tail_exponent(c: object, p: object = "1/2", *, digits: int = 30) -> mpm
             raise VerificationError("lam = 0 tail exponent: precisions disagree")
     with mpmath.workdps(digits + 3):
         return +b
+
+
+def x_at_level(level: float, lam: object, *, digits: int = 10) -> mpmath.mpf:
+    """The ``x`` where ``phi(x) = level`` (``0 < level < 1``; phi decreases), by bisection in ln x.
+
+    Examples
+    --------
+    >>> print(mpmath.nstr(x_at_level(0.5, 1), 4))
+    0.8728
+    """
+    if not 0 < level < 1:
+        raise ParameterError("level", level, "0 < level < 1")
+    lam_v = check_lam(lam)
+    with mpmath.workdps(digits + 10):
+        lo, hi = mpmath.mpf(-40), mpmath.mpf(40)
+        while phi(mpmath.exp(hi), lam_v, digits=digits) > level:  # pragma: no cover
+            hi *= 2
+        for _ in range(int(3.5 * digits) + 10):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if phi(mpmath.exp(mid), lam_v, digits=digits) > level else (lo, mid)
+        value = mpmath.exp((lo + hi) / 2)
+    with mpmath.workdps(digits):
+        return +value

@@ -313,6 +313,8 @@ def _symbolic_claim(did: str) -> Claim:
     result = prove(did)
     if result.status == "failed":
         status = "unverifiable"
+    elif result.contradicts:
+        status = "disagrees"
     else:
         status = "qualified" if result.qualification else "agrees"
     return Claim(
@@ -335,3 +337,5 @@ def _register_symbolic() -> None:
 
 
 _register_symbolic()
+
+from . import claims_cooling  # noqa: E402, F401  (registers the Sec. VII entries)

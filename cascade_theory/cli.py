@@ -1,4 +1,4 @@
-"""Command-line interface: ``cascade-theory sigma | verify | prove | bench``.
+"""Command-line interface: ``cascade-theory sigma | phi | an | verify | prove | bench``.
 
 Bad input exits with status 2 and one line on stderr; an unverifiable result
 exits with status 1 and one line on stderr; nothing prints a traceback.
@@ -51,6 +51,18 @@ def _build_parser() -> argparse.ArgumentParser:
 
     p_verify = sub.add_parser("verify", help="check the paper's claims (the claims ledger)")
     p_verify.add_argument("--json", action="store_true", help="print JSON")
+
+    p_phi = sub.add_parser("phi", help="the scaling function phi(x) of the cooling cut-off")
+    p_phi.add_argument("--x", required=True, help="x >= 0: a decimal or a power such as 2^-100")
+    p_phi.add_argument("--lam", required=True, help="homogeneity index, 0 < lam <= 1")
+    p_phi.add_argument("--digits", default="30", help="significant digits (default 30)")
+    p_phi.add_argument("--json", action="store_true", help="print JSON")
+
+    p_an = sub.add_parser("an", help="the coefficient a_n of phi (Eq. (an-g))")
+    p_an.add_argument("--n", required=True, help="index n >= 1")
+    p_an.add_argument("--lam", required=True, help="homogeneity index, 0 < lam <= 1")
+    p_an.add_argument("--digits", default="30", help="significant digits (default 30)")
+    p_an.add_argument("--json", action="store_true", help="print JSON")
 
     p_prove = sub.add_parser("prove", help="the symbolic suite: proofs and certified signs")
     p_prove.add_argument("--json", action="store_true", help="print JSON")
@@ -148,6 +160,51 @@ def _cmd_verify(args: argparse.Namespace) -> int:
         f"{summary['disagrees']} disagree, "
         f"{summary['unverifiable']} unverifiable, of {summary['total']} claims"
     )
+    return 0
+
+
+def _cmd_phi(args: argparse.Namespace) -> int:
+    from .cutoff import check_lam, cutoff_series, parse_x
+    from .params import check_digits
+
+    digits = check_digits(_int_arg("digits", args.digits))
+    x = parse_x(args.x)
+    check_lam(args.lam)
+    value = cutoff_series(x, args.lam, kind="phi", digits=digits)
+    tail = cutoff_series(x, args.lam, kind="one_minus_phi", digits=digits)
+    phi_text = mpmath.nstr(value.value, digits, strip_zeros=False)
+    omp_text = mpmath.nstr(tail.value, digits, strip_zeros=False)
+    if args.json:
+        out = {
+            "x": args.x,
+            "lam": args.lam,
+            "digits": digits,
+            "phi": phi_text,
+            "one_minus_phi": omp_text,
+            "working_dps": {"phi": value.working_dps, "one_minus_phi": tail.working_dps},
+        }
+        print(json.dumps(out))
+        return 0
+    print(f"phi(x={args.x}, lam={args.lam}) = {phi_text}")
+    print(f"1 - phi = {omp_text}")
+    print(
+        f"working precision: {value.working_dps} and {tail.working_dps} digits "
+        f"(cancellation depth {tail.depth:.0f} digits for 1 - phi)"
+    )
+    return 0
+
+
+def _cmd_an(args: argparse.Namespace) -> int:
+    from .cutoff import a_n
+    from .params import check_digits
+
+    digits = check_digits(_int_arg("digits", args.digits))
+    n = _int_arg("n", args.n)
+    value = mpmath.nstr(a_n(n, args.lam, digits=digits), digits, strip_zeros=False)
+    if args.json:
+        print(json.dumps({"n": n, "lam": args.lam, "digits": digits, "a_n": value}))
+        return 0
+    print(f"a_{n}(lam={args.lam}) = {value}")
     return 0
 
 
@@ -256,6 +313,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             "sigma": _cmd_sigma,
             "verify": _cmd_verify,
             "prove": _cmd_prove,
+            "phi": _cmd_phi,
+            "an": _cmd_an,
             "bench": _cmd_bench,
         }[args.command]
         return handler(args)

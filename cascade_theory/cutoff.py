@@ -116,7 +116,7 @@ def _t(lam: Fraction):
 
 
 def _log_qq_inf(t):
-    """ln (q; q)_oo for q = e^-t by the modular transformation (at the current precision)."""
+    """Ln (q; q)_oo for q = e^-t by the modular transformation (at the current precision)."""
     four_pi2_t = 4 * mpmath.pi**2 / t
     total = mpmath.mpf(0)
     k = 1
@@ -205,7 +205,7 @@ def a_n(n: int, lam: object, *, digits: int = 30) -> mpmath.mpf:
 
 # ---------------------------------------------------------------- g and h ----
 def _log_g(s, t, dps: int):
-    """ln g(s) = -sum ln(1 + s q^n) for s > -b (direct sum, truncated at 10^-dps)."""
+    """Ln g(s) = -sum ln(1 + s q^n) for s > -b (direct sum, truncated at 10^-dps)."""
     total = mpmath.mpf(0)
     n = 1
     eps = mpmath.mpf(10) ** (-dps - 5)
@@ -476,13 +476,13 @@ def cutoff_series(x: object, lam: object, *, kind: str = "phi", digits: int = 30
         depth = peak - float(mpmath.log10(abs(probe))) if resolved else None
     if depth is None:  # tiny result: estimate it (saddle at small y, leading pole at large y)
         depth = 1.02 * (peak - _estimate_log10(lam, logy, kind)) + 5
-    dps = int(math.ceil(depth + target + math.log10(terms_for(int(depth) + target) + 1) + 2))
+    dps = math.ceil(depth + target + math.log10(terms_for(int(depth) + target) + 1) + 2)
     for _ in range(12):
         n_terms = terms_for(dps)
         first = _sum_series(lam, xv, kind, n_terms, dps)
         with mpmath.workdps(dps):
             measured = peak - float(mpmath.log10(abs(first))) if first != 0 else float(dps)
-        need = int(math.ceil(max(measured, 0) + target + math.log10(n_terms + 1) + 2))
+        need = math.ceil(max(measured, 0) + target + math.log10(n_terms + 1) + 2)
         if need <= dps:
             break
         dps = max(need + 5, 2 * dps)

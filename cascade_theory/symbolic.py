@@ -53,8 +53,9 @@ class Derivation:
     """The outcome of one symbolic derivation or certified check.
 
     ``qualification`` is set when the paper's statement needs one (an omitted
-    equality case, a strict inequality that is not strict); ``note`` holds
-    remarks that do not change the statement.
+    equality case, a strict inequality that is not strict); ``contradicts`` when
+    what was shown contradicts the printed statement (the qualification then
+    gives the corrected one); ``note`` holds remarks that do not change it.
     """
 
     id: str
@@ -65,6 +66,7 @@ class Derivation:
     method: str
     qualification: str = ""
     note: str = ""
+    contradicts: bool = False
     evidence: list[str] = field(default_factory=list)
     seconds: float = 0.0
 
@@ -779,4 +781,97 @@ def _haff() -> Derivation:
         "times V ~ (c lam)^(-1/lam) t^(-1/lam), whatever V(0) (Haff's law, Eq. (haff)).",
         _status(ok),
         "sympy proof",
+    )
+
+
+@_derivation("cutoff-normalisation")
+def _cutoff_normalisation() -> Derivation:
+    S = _sympy()
+    x, u, p, c, lam = S.symbols("x u p c lambda", positive=True)
+    f = S.Function("phi")
+    scaled = S.Integral(f(x / p), (x, 0, S.oo)).transform(x, (p * u, u))
+    scale_ok = S.simplify(scaled.function - p * f(u)) == 0
+    # Integrate Eq. (scaling-eq) at lam = 1 over x: c (phi(oo) - phi(0)) = (p^2 + q^2 - 1) I.
+    I_x = S.Symbol("I", positive=True)  # int_0^oo phi dx
+    q = 1 - p
+    c_lam1 = S.solve(S.Eq(-c, (p * p + q * q - 1) * I_x), c)[0]
+    lam1_ok = S.simplify(c_lam1 - (1 - p**2 - q**2) * I_x) == 0 and c_lam1.subs(
+        {p: S.Rational(1, 2), I_x: 1}
+    ) == S.Rational(1, 2)
+    # General lam, p = q = 1/2, y = x^lam: c lam phi'(y) = phi(b y) - phi(y), b = 2^lam.
+    b = 2**lam
+    Iy = S.Symbol("I_y", positive=True)  # int_0^oo phi dy
+    relation = S.Eq(-c * lam, (1 / b - 1) * Iy)  # integrate; int phi(b y) dy = I_y / b
+    c_general = S.solve(relation, c)[0]
+    with_paper_c = S.solve(relation.subs(c, 2**-lam / lam), Iy)[0]
+    paper_form = (1 - 2**-lam) * Iy  # the printed relation c = (1 - 2^-lam) int phi dy
+    ratio = S.simplify(c_general / paper_form)
+    ok = scale_ok and lam1_ok and S.simplify(with_paper_c - 1 / (b - 1)) == 0
+    return Derivation(
+        "cutoff-normalisation",
+        "VII",
+        "c = (1 - p^2 - q^2) int phi dx, so c = 1/2 for p = q = 1/2 with int phi dx = 1; for "
+        "general lam, c = lam^-1 2^-lam 'such that c = (1 - 2^-lam) int_0^oo dy phi(y)'.",
+        f"int phi(x/p) dx = p int phi (sympy transform), so integrating Eq. (scaling-eq) gives "
+        f"c = {c_lam1} at lam = 1 (c = 1/2 for p = q = 1/2, int phi = 1). For general lam, "
+        f"integrating c lam phi'(y) = phi(b y) - phi(y) gives c = {S.simplify(c_general)}, i.e. "
+        f"lam c = (1 - 2^-lam) int phi dy; the printed relation is off by the factor "
+        f"{ratio} (c / printed right side). With c = 2^-lam/lam, int phi dy = "
+        f"{S.simplify(with_paper_c)} = h(0).",
+        _status(ok),
+        "sympy proof",
+        "The printed relation c = (1 - 2^-lam) int phi dy holds only for lam = 1; the correct "
+        "one is lam c = (1 - 2^-lam) int phi dy (then int phi dy = 1/(2^lam - 1)). The value "
+        "c = 2^-lam/lam, which turns Eq. (phix-eq) into phi'(y) = 2^lam [phi(2^lam y) - phi(y)], "
+        "is right.",
+        contradicts=True,
+    )
+
+
+@_derivation("cutoff-tail-form")
+def _cutoff_tail() -> Derivation:
+    S = _sympy()
+    x, c, lam = S.symbols("x c lambda", positive=True)
+    X = S.Function("phi")
+    sol = S.dsolve(S.Eq(c * X(x).diff(x), -(x ** (lam - 1)) * X(x)))  # last term dominates
+    exponent = S.simplify(S.log(sol.rhs / sol.rhs.subs(x, 0)).subs(x, x))
+    C_fit = S.simplify(-exponent / x**lam)
+    ok = S.simplify(C_fit - 1 / (lam * c)) == 0
+    c_paper = 2**-lam / lam
+    C_paper = S.simplify(C_fit.subs(c, c_paper))
+    ok = ok and S.simplify(C_paper - 2**lam) == 0
+    return Derivation(
+        "cutoff-tail-form",
+        "VII",
+        "For large x, phi ~ exp(-C x^lam) with C = (lam c)^-1.",
+        f"With only the loss term, c phi' = -x^(lam-1) phi has the solution {sol.rhs}: "
+        f"C = {C_fit}. With c = 2^-lam/lam, C = {C_paper}, so phi ~ exp(-(2x)^lam), the pole "
+        "of h at s = -2^lam.",
+        _status(ok),
+        "sympy proof",
+    )
+
+
+@_derivation("lam0-tail")
+def _lam0_tail() -> Derivation:
+    S = _sympy()
+    x, p, c, sig = S.symbols("x p c sigma", positive=True)
+    q = 1 - p
+    f = x ** (-sig)
+    eq = c * S.diff(f, x) - x ** (-1) * (p * f.subs(x, x / p) + q * f.subs(x, x / q) - f)
+    reduced = S.expand(S.powsimp(S.expand_power_base(eq / x ** (-sig - 1), force=True), force=True))
+    printed = 1 - p ** (sig + 1) - q ** (sig + 1) - c * sig
+    ok = S.simplify(reduced - printed) == 0
+    return Derivation(
+        "lam0-tail",
+        "VII",
+        "At lam = 0 the tail is algebraic, phi ~ x^-sigma with c sigma = 1 - p^(sigma+1) - "
+        "q^(sigma+1).",
+        "Substituting x^-sigma in Eq. (scaling-eq) at lam = 0 leaves x^(-sigma-1) "
+        f"[{reduced}], which vanishes iff c sigma = 1 - p^(sigma+1) - q^(sigma+1).",
+        _status(ok),
+        "sympy proof",
+        note="(1 - p^(s+1) - q^(s+1))/s decreases from -(p ln p + q ln q) to 0, so a root "
+        "exists iff 0 < c < -(p ln p + q ln q); asymptotics.lam0_tail_exponent solves it. "
+        "At lam = 0 the equation is scale invariant, so c is not fixed by normalising V.",
     )

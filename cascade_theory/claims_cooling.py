@@ -1,0 +1,251 @@
+"""Ledger entries for Sec. VII: the scaling function phi, its coefficients and asymptotics.
+
+Registered into :mod:`cascade_theory.claims` (imported there); each check is
+independent of the routine it checks where possible (direct products against
+the modular form, residues against the closed form of a_n, quadrature against
+the Laplace transform).
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import mpmath
+
+from .asymptotics import g_asymptotic, g_constants, small_x_fit, tail_ratio, x_at_level
+from .claims import Claim, _claim, printed_value_status
+from .cutoff import a_n, dphi, g, h, one_minus_phi, phi
+from .precision import to_mpf
+
+__all__: list[str] = []
+
+
+def _n(x, k=6):
+    return mpmath.nstr(x, k)
+
+
+@_claim("cutoff-a1")
+def _a1() -> Claim:
+    value = a_n(1, 1, digits=30)
+    status, rounded = printed_value_status("3.46275", value)
+    with mpmath.workdps(35):
+        direct = 1 / mpmath.qp(mpmath.mpf(1) / 2)  # a_1 = prod_{k>=2} 1/(1 - 2^(1-k))
+    ok = abs(value - direct) < mpmath.mpf(10) ** -28
+    return Claim(
+        "cutoff-a1",
+        "VII, Eq. (an)",
+        "phi(x) ~ a_1 exp(-2x) with a_1 = 3.46275 (lam = 1).",
+        "3.46275",
+        f"{_n(value, 20)} (= 1/(1/2; 1/2)_oo, mpmath.qp agrees to 28 digits: {ok})",
+        status if ok else "unverifiable",
+        "closed form of a_n (modular eta) at 30 digits against mpmath.qp",
+        f"a_1 rounds to {rounded}.",
+    )
+
+
+@_claim("cutoff-phi0")
+def _phi0() -> Claim:
+    rows, ok = [], True
+    for lam in (Fraction(1), Fraction(1, 2)):
+        with mpmath.workdps(55):
+            total = sum(a_n(n, lam, digits=50) for n in range(1, 120))
+            gap = abs(total - 1)
+        ok = ok and gap < mpmath.mpf(10) ** -48
+        rows.append(f"lam = {lam}: |sum a_n - 1| = {_n(gap, 2)}")
+    return Claim(
+        "cutoff-phi0",
+        "VII, Eqs. (phix), (phix-g)",
+        "phi(0) = 1: the series of exponentials starts at 1.",
+        None,
+        "; ".join(rows) + " (119 terms, 50 digits)",
+        "agrees" if ok else "disagrees",
+        "sum of the a_n at 50 digits",
+        "sum a_n = 1 follows from g(0) = 1 (no pole at s = 0 in s h(s) - 1).",
+    )
+
+
+@_claim("cutoff-functional-equation")
+def _functional() -> Claim:
+    worst = mpmath.mpf(0)
+    points = [(Fraction(1, 2**60), 1), (Fraction(1, 2**8), 1), (1, 1), (8, 1)]
+    points += [(Fraction(1, 2**40), Fraction(1, 2)), (3, Fraction(1, 2))]
+    for x, lam in points:
+        with mpmath.workdps(40):
+            lamm = to_mpf(Fraction(lam))
+            lhs = dphi(x, lam, digits=25) * to_mpf(Fraction(x)) ** (1 - lamm) / lamm
+            b = mpmath.mpf(2) ** lamm
+            rhs = b * (one_minus_phi(x, lam, digits=25) - one_minus_phi(2 * x, lam, digits=25))
+            worst = max(worst, abs(lhs - rhs) / abs(rhs))
+    return Claim(
+        "cutoff-functional-equation",
+        "VII, Eq. (phix-eq)",
+        "phi'(x) = 2[phi(2x) - phi(x)] (lam = 1); phi'(y) = 2^lam [phi(2^lam y) - phi(y)].",
+        None,
+        f"largest relative residual {_n(worst, 3)} at {len(points)} points, x from 2^-60 to 8",
+        "agrees" if worst < mpmath.mpf(10) ** -22 else "disagrees",
+        "dphi and 1 - phi from independent series at 25 digits",
+        "At x = 2^-60 both sides are of order 1e-550; the series cancel to that depth.",
+    )
+
+
+@_claim("cutoff-laplace")
+def _laplace() -> Claim:
+    worst = mpmath.mpf(0)
+    for lam in (Fraction(1), Fraction(1, 2)):
+        for n in (1, 2, 3):
+            with mpmath.workdps(70):
+                b = mpmath.mpf(2) ** to_mpf(lam)
+                eps = mpmath.mpf(10) ** -35
+                s = -(b**n) + eps
+                prod, k = mpmath.mpf(1), 1
+                while True:  # g(s)^-1 as the direct product of Eq. (hs)
+                    term = s / b**k
+                    prod *= 1 + term
+                    if abs(term) < mpmath.mpf(10) ** -75:
+                        break
+                    k += 1
+                residue = eps * (1 - 1 / prod) / s
+                worst = max(worst, abs(residue / a_n(n, lam, digits=40) - 1))
+    h0 = h(0, 1, digits=30)
+    with mpmath.workdps(20):
+        quad = mpmath.quad(lambda y: mpmath.exp(-y) * phi(y, 1, digits=15), [0, 1, 4, 20, 80])
+        gap = abs(quad - h(1, 1, digits=15))
+    ok = worst < mpmath.mpf(10) ** -30 and h0 == 1 and gap < 1e-12
+    return Claim(
+        "cutoff-laplace",
+        "VII, Eqs. (hs), (an)",
+        "h(s) = (1/s)(1 - prod 1/(1 + s/2^n)); phi is the sum of the residues a_n e^(-2^n x).",
+        None,
+        f"residues (s + b^n) h(s) at s = -b^n + 1e-35 equal a_n to {_n(worst, 2)} (n = 1..3, "
+        f"lam = 1, 1/2); h(0) = {_n(h0)}; int e^-x phi dx - h(1) = {_n(gap, 2)}",
+        "agrees" if ok else "disagrees",
+        "direct product at 70 digits; quadrature of phi at 15 digits",
+        "The residues are a_n of Eq. (an-g) with 2^n replaced by 2^(lam n).",
+    )
+
+
+@_claim("cutoff-tail")
+def _tail() -> Claim:
+    rows = []
+    for x, lam in ((5, 1), (20, 1), (100, 1), (100, Fraction(1, 2)), (10**4, Fraction(1, 2))):
+        gap = tail_ratio(x, lam) - 1
+        text = _n(gap, 3) if gap != 0 else "0 to 20 digits"
+        rows.append(f"x = {x}, lam = {lam}: ratio - 1 = {text}")
+    last = tail_ratio(10**4, Fraction(1, 2))
+    return Claim(
+        "cutoff-tail",
+        "VII",
+        "phi(x) ~ a_1 exp(-2x) as x -> oo; generally phi ~ exp(-C x^lam), C = (lam c)^-1.",
+        None,
+        "phi / [a_1 exp(-(2x)^lam)]: " + "; ".join(rows),
+        "agrees" if abs(last - 1) < 1e-18 else "disagrees",
+        "phi from the series at 25 digits, measured to x = 1e4",
+        "The approach is exp(-(b^2 - b) x^lam) from the second pole: fast for lam = 1, slow "
+        "for small lam. The form exp(-C x^lam) is derived in sym-cutoff-tail-form.",
+    )
+
+
+@_claim("g-large-s")
+def _g_large() -> Claim:
+    C, K = g_constants(1, digits=20)
+    rows = []
+    for s in (10**3, 10**6, 10**12, 10**20):
+        with mpmath.workdps(30):
+            gs = g(s, 1, digits=25)
+            L = mpmath.log(s)
+            leading = mpmath.exp(-C * L**2)
+            rows.append(
+                f"s = 1e{len(str(s)) - 1}: g/exp(-C ln^2 s) = {_n(gs / leading, 4)}, "
+                f"g/asymptote - 1 = {_n(gs / g_asymptotic(s, 1, digits=25) - 1, 2)}"
+            )
+    return Claim(
+        "g-large-s",
+        "VII",
+        "g(s) -> exp[-C (ln s)^2] as s -> oo with C = (2 ln 2)^-1 (finite-product estimate).",
+        None,
+        "; ".join(rows),
+        "qualified",
+        "g as a product at 25 digits against the derived asymptote exp(-C L^2 + L/2 + K)",
+        f"C = (2 ln 2)^-1 is right, but it fixes only the leading log-square: the next "
+        f"correction is a factor e^K s^(1/2) (K = {_n(K, 8)}), so g(s) exp(C ln^2 s) grows like "
+        f"s^(1/2) rather than tending to a constant. Derived by Jacobi's triple product and "
+        f"Poisson summation; the remainder is O(1/s) plus an oscillation of amplitude "
+        f"2 exp(-2 pi^2/ln 2) ~ 9e-13.",
+    )
+
+
+@_claim("one-minus-phi-small-x")
+def _small_x() -> Claim:
+    fit = small_x_fit(1, ks=(20, 30, 40, 60, 80, 100, 140, 200), digits=10)
+    pts = fit["points"]
+    local = ", ".join(f"2^-{p['k']}: {p['local_A']:.4f}" for p in [*pts[::2], pts[-1]])
+    saddle = pts[-1]["saddle_ratio"]
+    return Claim(
+        "one-minus-phi-small-x",
+        "VII",
+        "1 - phi(x) ~ exp[-A (ln 1/x)^2] as x -> 0 with A = C/4 = (8 ln 2)^-1 = 0.1803 (lam = 1).",
+        "(8 ln 2)^-1",
+        f"least-squares fit of -ln(1 - phi) = A w^2 + B w ln w + D w + E ln w + F (w = ln 1/x, "
+        f"x = 2^-20 .. 2^-200): A = {fit['A_fit']:.5f}; local -ln(1 - phi)/w^2: {local}; "
+        f"(1 - phi)/saddle-point form at 2^-200 = {saddle:.5f}",
+        "disagrees",
+        "1 - phi at 10 digits (working precision up to 6500 digits) and a fit",
+        f"The coefficient is A = C = (2 ln 2)^-1 = {fit['A_derived']:.5f}, not C/4 = "
+        f"{fit['A_paper']:.5f}: the Laplace variable s and 1/x are related by logarithmic "
+        "factors only, so inverting exp[-C (ln s)^2] keeps C. The saddle point of the inverse "
+        "transform gives 1 - phi ~ exp(F*)/(2 pi F'')^(1/2) with s y = 2 C ln s - 1/2 "
+        "(asymptotics.one_minus_phi_saddle), whose ratio to the exact values tends to 1. "
+        "Corrected: 1 - phi(x) ~ exp[-(ln 1/x)^2/(2 ln 2) + O(ln(1/x) ln ln(1/x))] for lam = 1, "
+        "and exp[-lam (ln 1/x)^2/(2 ln 2) + ...] for general lam.",
+    )
+
+
+@_claim("cutoff-flat-origin")
+def _flat() -> Claim:
+    x = Fraction(1, 2**100)
+    value = one_minus_phi(x, 1, digits=15)
+    with mpmath.workdps(30):
+        ratio = value / to_mpf(x) ** 50
+    return Claim(
+        "cutoff-flat-origin",
+        "VII",
+        "phi is non-analytic at x = 0: all its derivatives vanish there.",
+        None,
+        f"1 - phi(2^-100) = {_n(value, 6)}; (1 - phi(x))/x^50 = {_n(ratio, 3)} at x = 2^-100",
+        "agrees" if ratio < mpmath.mpf(10) ** -100 else "disagrees",
+        "1 - phi at 15 digits (cancellation depth about 1626 digits)",
+        "1 - phi vanishes faster than any power, as the log-normal form requires.",
+    )
+
+
+@_claim("cutoff-lambda-trend")
+def _trend() -> Claim:
+    rows = []
+    widths, flats, starts = [], [], []
+    for lam in (Fraction(1), Fraction(1, 2), Fraction(1, 4)):
+        x9, x5, x1 = (x_at_level(v, lam, digits=8) for v in (0.9, 0.5, 0.1))
+        x999 = x_at_level(0.999, lam, digits=8)
+        with mpmath.workdps(15):
+            widths.append(float(mpmath.log(x1 / x9)))
+            flats.append(float(mpmath.log(x5 / x999)))
+            starts.append(float(x999))
+        rows.append(
+            f"lam = {lam}: ln(x_0.1/x_0.9) = {widths[-1]:.3f}, ln(x_0.5/x_0.999) = "
+            f"{flats[-1]:.3f}, x_0.999 = {starts[-1]:.3g}"
+        )
+    sharper = widths[0] < widths[1] < widths[2]
+    flatter_relative = flats[0] < flats[1] < flats[2]
+    return Claim(
+        "cutoff-lambda-trend",
+        "VII, Fig. (phix)",
+        "As lam decreases the cut-off becomes less sharp and the flat region near x = 0 less "
+        "broad.",
+        None,
+        "; ".join(rows),
+        "qualified" if sharper and flatter_relative else "disagrees",
+        "phi at 8 digits, levels found by bisection in ln x",
+        "In ln x, relative to the cut-off scale x_0.5, both hold: the drop from 0.9 to 0.1 "
+        "widens and phi leaves 1 (at 0.999) a larger factor below x_0.5. In absolute x, with "
+        "V normalised as in the paper (int phi dy = 1/(2^lam - 1)), the cut-off moves out as "
+        "lam decreases and the flat region x < x_0.999 grows.",
+    )
