@@ -18,7 +18,7 @@ from .exponent import _Equation, sigma, sigma_enclosure
 from .params import Params, check_digits
 from .precision import to_mpf
 
-__all__ = ["bench_sigma", "best_time"]
+__all__ = ["bench_phi", "bench_sigma", "best_time"]
 
 
 def best_time(fn: Callable[[], object], *, repeat: int = 3, min_time: float = 0.05) -> float:
@@ -110,4 +110,82 @@ def bench_sigma(
             row["findroot_seconds"] = t_fr
             row["findroot_over_sigma"] = t_fr / t_sigma
         rows.append(row)
+    return rows
+
+
+def bench_phi(
+    digits_list=(15, 50, 200, 1000, 2000),
+    ks=(10, 25, 50, 100, 150, 200),
+    *,
+    quick: bool = False,
+) -> list[dict]:
+    """Time phi, 1 - phi and a_n against digits, and 1 - phi against x.
+
+    Rows against digits: ``phi(1)``, ``1 - phi(2^-10)`` and ``a_n`` (n = 1, 100,
+    500 at lam = 1 and lam = 0.01).  Rows against x: ``1 - phi(2^-k)`` at 15
+    digits with the working precision chosen (``working_dps``), the measured
+    cancellation depth and the need ``depth + digits``; the target is
+    ``working_dps <= 1.1 need + 30``.
+
+    Examples
+    --------
+    >>> rows = bench_phi((15,), (10,), quick=True)
+    >>> sorted({r["quantity"] for r in rows})
+    ['a_n', 'one_minus_phi', 'one_minus_phi_vs_x', 'phi']
+    """
+    from .cutoff import a_n, cutoff_series
+
+    repeat, min_time = (1, 0.0) if quick else (3, 0.05)
+    rows = []
+    for digits in digits_list:
+        check_digits(digits)
+        for quantity, x, kind in (("phi", 1, "phi"), ("one_minus_phi", "2^-10", "one_minus_phi")):
+            res = cutoff_series(x, 1, kind=kind, digits=digits)
+            seconds = best_time(
+                partial(cutoff_series, x, 1, kind=kind, digits=digits),
+                repeat=repeat,
+                min_time=min_time,
+            )
+            rows.append(
+                {
+                    "quantity": quantity,
+                    "x": str(x),
+                    "lam": "1",
+                    "digits": digits,
+                    "seconds": seconds,
+                    "working_dps": res.working_dps,
+                    "depth": res.depth,
+                }
+            )
+        for lam in ("1", "0.01"):
+            for n in (1, 100, 500):
+                seconds = best_time(
+                    partial(a_n, n, lam, digits=digits), repeat=repeat, min_time=min_time
+                )
+                rows.append(
+                    {"quantity": "a_n", "n": n, "lam": lam, "digits": digits, "seconds": seconds}
+                )
+    for k in ks:
+        x = f"2^-{k}"
+        res = cutoff_series(x, 1, kind="one_minus_phi", digits=15)
+        seconds = best_time(
+            partial(cutoff_series, x, 1, kind="one_minus_phi", digits=15),
+            repeat=1 if quick or k > 100 else repeat,
+            min_time=0.0 if quick or k > 100 else min_time,
+        )
+        need = res.depth + 15
+        rows.append(
+            {
+                "quantity": "one_minus_phi_vs_x",
+                "x": x,
+                "lam": "1",
+                "digits": 15,
+                "seconds": seconds,
+                "working_dps": res.working_dps,
+                "depth": res.depth,
+                "need": need,
+                "chosen_over_need": res.working_dps / need,
+                "within_target": res.working_dps <= 1.1 * need + 30,
+            }
+        )
     return rows

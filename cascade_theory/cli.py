@@ -68,7 +68,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p_prove.add_argument("--json", action="store_true", help="print JSON")
 
     p_bench = sub.add_parser("bench", help="what accuracy costs: timing benchmarks")
-    p_bench.add_argument("topics", nargs="*", default=["sigma"], help="topics (sigma)")
+    p_bench.add_argument("topics", nargs="*", default=[], help="topics: sigma, phi (default all)")
     p_bench.add_argument("--digits", default=None, help="comma-separated list of digits")
     p_bench.add_argument("--quick", action="store_true", help="small sizes only")
     p_bench.add_argument("--max", action="store_true", help="include 5000 digits")
@@ -246,22 +246,34 @@ def _cmd_prove(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from .bench import bench_sigma
-
-    unknown = [t for t in args.topics if t != "sigma"]
-    if unknown:
-        raise ParameterError("topic", unknown[0], "one of: sigma")
-    if args.digits:
-        digits = tuple(_int_arg("digits", x) for x in args.digits.split(","))
-    elif args.quick:
-        digits = (15, 50, 200)
-    else:
-        digits = (15, 50, 200, 1000) + ((5000,) if args.max else ())
-    findroot_at = tuple(x for x in digits if x == 1000)
-    rows = bench_sigma(digits, findroot_at=findroot_at)
     import os
     import platform
 
+    from .bench import bench_phi, bench_sigma
+
+    topics = args.topics or ["sigma", "phi"]
+    unknown = [t for t in topics if t not in ("sigma", "phi")]
+    if unknown:
+        raise ParameterError("topic", unknown[0], "one of: sigma, phi")
+    explicit = tuple(_int_arg("digits", x) for x in args.digits.split(",")) if args.digits else None
+    rows = []
+    if "sigma" in topics:
+        if explicit:
+            digits = explicit
+        elif args.quick:
+            digits = (15, 50, 200)
+        else:
+            digits = (15, 50, 200, 1000) + ((5000,) if args.max else ())
+        rows += bench_sigma(digits, findroot_at=tuple(x for x in digits if x == 1000))
+    if "phi" in topics:
+        if explicit:
+            digits = explicit
+        elif args.quick:
+            digits = (15, 50, 200)
+        else:
+            digits = (15, 50, 200, 1000, 2000)
+        ks = (10, 25, 50, 100) if args.quick else (10, 25, 50, 100, 150, 200)
+        rows += bench_phi(digits, ks, quick=args.quick)
     machine = {
         "python": platform.python_version(),
         "machine": platform.machine(),
@@ -272,29 +284,48 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         return 0
     from rich.table import Table
 
-    table = Table(title="sigma(3, 1, 0): time against digits")
-    for col in (
-        "digits",
-        "sigma (s)",
-        "eval (s)",
-        "sigma/eval",
-        "enclosure (s)",
-        "enc/sigma",
-        "findroot/sigma",
-    ):
-        table.add_column(col, justify="right")
-    for row in rows:
-        fr = row.get("findroot_over_sigma")
-        table.add_row(
-            str(row["digits"]),
-            f"{row['seconds']:.3g}",
-            f"{row['eval_seconds']:.3g}",
-            f"{row['sigma_over_eval']:.2f}",
-            f"{row['enclosure_seconds']:.3g}",
-            f"{row['enclosure_over_sigma']:.2f}",
-            f"{fr:.1f}" if fr is not None else "",
-        )
-    _console().print(table)
+    console = _console()
+    sigma_rows = [r for r in rows if r["quantity"] == "sigma"]
+    if sigma_rows:
+        table = Table(title="sigma(3, 1, 0): time against digits")
+        for col in (
+            "digits",
+            "sigma (s)",
+            "eval (s)",
+            "sigma/eval",
+            "enclosure (s)",
+            "enc/sigma",
+            "findroot/sigma",
+        ):
+            table.add_column(col, justify="right")
+        for row in sigma_rows:
+            fr = row.get("findroot_over_sigma")
+            table.add_row(
+                str(row["digits"]),
+                f"{row['seconds']:.3g}",
+                f"{row['eval_seconds']:.3g}",
+                f"{row['sigma_over_eval']:.2f}",
+                f"{row['enclosure_seconds']:.3g}",
+                f"{row['enclosure_over_sigma']:.2f}",
+                f"{fr:.1f}" if fr is not None else "",
+            )
+        console.print(table)
+    phi_rows = [r for r in rows if r["quantity"] != "sigma"]
+    if phi_rows:
+        table = Table(title="phi, 1 - phi and a_n: time against digits and x")
+        for col in ("quantity", "x / n", "lam", "digits", "seconds", "working dps", "depth"):
+            table.add_column(col, justify="right")
+        for r in phi_rows:
+            table.add_row(
+                r["quantity"],
+                str(r.get("x", r.get("n", ""))),
+                r["lam"],
+                str(r["digits"]),
+                f"{r['seconds']:.3g}",
+                str(r.get("working_dps", "")),
+                f"{r['depth']:.0f}" if "depth" in r else "",
+            )
+        console.print(table)
     return 0
 
 

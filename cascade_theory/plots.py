@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["plot_ms_sign_map"]
+__all__ = ["plot_lognormal", "plot_ms_sign_map", "plot_phi"]
 
 
 def _pyplot():
@@ -57,3 +57,76 @@ def plot_ms_sign_map(path: str | Path, ps=(0.05, 0.25, 0.5), n_s: int = 60) -> P
     plt.close(fig)
     tmp.replace(path)
     return path
+
+
+def _save(fig, path: Path) -> Path:
+    plt = _pyplot()
+    tmp = path.with_suffix(".tmp" + path.suffix)
+    fig.tight_layout()
+    fig.savefig(tmp, dpi=120)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
+
+
+def plot_phi(path: str | Path, lams=("1/2", "1"), n_x: int = 120) -> Path:
+    """The scaling function ``phi(x)`` for ``lam = 1/2`` (dashed) and ``lam = 1`` (solid).
+
+    The paper's Fig. (phix); values from :func:`~cascade_theory.cutoff.phi` at 10 digits.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> out = plot_phi(pathlib.Path(tempfile.mkdtemp()) / "phi.png", n_x=8)
+    >>> out.stat().st_size > 0
+    True
+    """
+    from .cutoff import phi
+
+    plt = _pyplot()
+    path = Path(path)
+    xs = np.linspace(0, 8, n_x)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for lam, style in zip(lams, ("--", "-"), strict=False):
+        ys = [float(phi(float(x), lam, digits=10)) for x in xs]
+        ax.plot(xs, ys, style, color="k", label=f"lam = {lam}")
+    ax.set_xlabel("x")
+    ax.set_ylabel(r"$\phi(x)$")
+    ax.legend(frameon=False)
+    return _save(fig, path)
+
+
+def plot_lognormal(path: str | Path, ks=(5, 10, 20, 30, 40, 60, 80, 100, 140, 200)) -> Path:
+    """``-ln(1 - phi)`` against ``(ln 1/x)^2`` for ``lam = 1``, with the two asymptotes.
+
+    Exact values (:func:`~cascade_theory.cutoff.one_minus_phi`, 8 digits) down to
+    ``x = 2^-200``; the lines are ``C w^2`` (``C = (2 ln 2)^-1``, derived) and the
+    paper's ``(C/4) w^2``; the saddle-point form is dotted.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> out = plot_lognormal(pathlib.Path(tempfile.mkdtemp()) / "ln.png", ks=(5, 10))
+    >>> out.stat().st_size > 0
+    True
+    """
+    import mpmath
+
+    from .asymptotics import one_minus_phi_saddle
+    from .cutoff import one_minus_phi
+
+    plt = _pyplot()
+    path = Path(path)
+    C = 1 / (2 * np.log(2))
+    w = np.array([k * np.log(2) for k in ks])
+    exact = [float(-mpmath.log(one_minus_phi(f"2^-{k}", 1, digits=8))) for k in ks]
+    saddle = [float(-mpmath.log(one_minus_phi_saddle(f"2^-{k}", 1))) for k in ks]
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.loglog(w**2, exact, "o", color="k", label=r"$-\ln(1-\phi)$, exact")
+    ax.loglog(w**2, saddle, ":", color="C2", label="saddle point")
+    ax.loglog(w**2, C * w**2, "-", color="C0", label=r"$C w^2$, $C = (2\ln 2)^{-1}$")
+    ax.loglog(w**2, C / 4 * w**2, "--", color="C3", label=r"$(C/4) w^2$ (paper)")
+    ax.set_xlabel(r"$w^2 = (\ln 1/x)^2$")
+    ax.set_ylabel(r"$-\ln(1 - \phi(x))$")
+    ax.legend(frameon=False)
+    return _save(fig, path)

@@ -22,3 +22,14 @@ def _reset_precision():
     assert flint.ctx.prec == 53, "a routine leaked python-flint precision"
     mpmath.mp.dps = 15
     flint.ctx.default()
+
+
+@pytest.fixture(scope="session")
+def ledger():
+    """The claims ledger, checked once per test session (it takes several seconds)."""
+    from cascade_theory.claims import check_all
+
+    claims = check_all()
+    mpmath.mp.dps = 15
+    flint.ctx.default()
+    return claims

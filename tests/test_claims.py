@@ -1,6 +1,6 @@
 import mpmath
 
-from cascade_theory.claims import STATUSES, check_all, claim_ids, printed_value_status
+from cascade_theory.claims import STATUSES, claim_ids, printed_value_status
 
 
 def test_printed_value_rounding_rule():
@@ -28,11 +28,22 @@ def test_ledger_covers_issue_claims():
         assert needed in ids
 
 
-def test_ledger_statuses():
-    claims = check_all()
+def test_ledger_statuses(ledger):
+    claims = ledger
     assert all(c.status in STATUSES for c in claims)
     status = {c.id: c.status for c in claims}
     # Sec. V prints 4.1922 for d = 2 hard spheres; the root of Eq. (main) is 4.1492...
     assert status["sigma-hs-2d"] == "disagrees"
     assert status["sigma-4.15-sec6"] == "agrees"
     assert all(status[k] == "agrees" for k in ("sigma-hs-3d", "sigma-mm-2d", "sigma-mm-3d"))
+
+
+def test_sec7_statuses(ledger):
+    status = {c.id: c.status for c in ledger}
+    assert status["cutoff-a1"] == "agrees"  # a_1 = 3.46275 (Sec. VII)
+    # Sec. VII prints A = C/4; the fit and the saddle point give A = C.
+    assert status["one-minus-phi-small-x"] == "disagrees"
+    # Sec. VII prints c = (1 - 2^-lam) int phi dy; integrating the equation gives lam c = ...
+    assert status["sym-cutoff-normalisation"] == "disagrees"
+    for cid in ("cutoff-phi0", "cutoff-functional-equation", "cutoff-laplace", "cutoff-tail"):
+        assert status[cid] == "agrees"

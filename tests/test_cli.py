@@ -95,3 +95,33 @@ def test_bench_json_quick_smoke():
     assert [row["digits"] for row in data["rows"]] == [15, 30]
     assert all(row["seconds"] > 0 and row["quantity"] == "sigma" for row in data["rows"])
     assert "machine" in data
+
+
+def test_phi_json_keys():
+    out = run("phi", "--x", "2^-100", "--lam", "1", "--digits", "15", "--json")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert {"x", "lam", "digits", "phi", "one_minus_phi"} <= set(data)
+    assert data["one_minus_phi"].endswith("e-1655")
+
+
+def test_an_json_keys():
+    out = run("an", "--n", "1", "--lam", "1", "--digits", "10", "--json")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert data["n"] == 1 and data["a_n"].startswith("3.46274661")  # Sec. VII: a_1 = 3.46275
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (("phi", "--x", "1", "--lam", "0"), "lam = 0"),
+        (("phi", "--x", "-1", "--lam", "1"), "x = -1"),
+        (("an", "--n", "0", "--lam", "1"), "n = 0"),
+        (("an", "--n", "x", "--lam", "1"), "n = x"),
+    ],
+)
+def test_phi_an_refusals(args, needle):
+    out = run(*args)
+    assert out.returncode == 2
+    assert needle in out.stderr and len(out.stderr.strip().splitlines()) == 1

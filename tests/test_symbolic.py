@@ -10,7 +10,6 @@ import sympy
 from hypothesis import example, find, given, settings
 from hypothesis import strategies as st
 
-from cascade_theory.claims import check_all
 from cascade_theory.collision import m_s
 from cascade_theory.params import ParameterError
 from cascade_theory.symbolic import (
@@ -76,8 +75,8 @@ def test_unknown_derivation():
         prove("nope")
 
 
-def test_ledger_carries_the_suite():
-    claims = {c.id: c for c in check_all()}
+def test_ledger_carries_the_suite(ledger):
+    claims = {c.id: c for c in ledger}
     for did in derivation_ids():
         assert f"sym-{did}" in claims
     assert claims["sym-ms-signs"].status == "qualified"
