@@ -10,6 +10,7 @@ Examples
 4.14921916662
 """
 
+from .cutoff import a_n, dphi, g, h, one_minus_phi, phi
 from .exponent import (
     Enclosure,
     quasi_elastic_kappa,
@@ -27,6 +28,12 @@ __all__ = [
     "ParameterError",
     "Params",
     "VerificationError",
+    "a_n",
+    "dphi",
+    "g",
+    "h",
+    "one_minus_phi",
+    "phi",
     "quasi_elastic_kappa",
     "root_function",
     "sigma",
