@@ -257,23 +257,16 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         raise ParameterError("topic", unknown[0], "one of: sigma, phi")
     explicit = tuple(_int_arg("digits", x) for x in args.digits.split(",")) if args.digits else None
     rows = []
+
+    def digits_for(full: tuple[int, ...]) -> tuple[int, ...]:
+        return explicit or ((15, 50, 200) if args.quick else full)
+
     if "sigma" in topics:
-        if explicit:
-            digits = explicit
-        elif args.quick:
-            digits = (15, 50, 200)
-        else:
-            digits = (15, 50, 200, 1000) + ((5000,) if args.max else ())
+        digits = digits_for((15, 50, 200, 1000) + ((5000,) if args.max else ()))
         rows += bench_sigma(digits, findroot_at=tuple(x for x in digits if x == 1000))
     if "phi" in topics:
-        if explicit:
-            digits = explicit
-        elif args.quick:
-            digits = (15, 50, 200)
-        else:
-            digits = (15, 50, 200, 1000, 2000)
         ks = (10, 25, 50, 100) if args.quick else (10, 25, 50, 100, 150, 200)
-        rows += bench_phi(digits, ks, quick=args.quick)
+        rows += bench_phi(digits_for((15, 50, 200, 1000, 2000)), ks, quick=args.quick)
     machine = {
         "python": platform.python_version(),
         "machine": platform.machine(),

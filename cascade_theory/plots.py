@@ -51,12 +51,7 @@ def plot_ms_sign_map(path: str | Path, ps=(0.05, 0.25, 0.5), n_s: int = 60) -> P
     ax.set_ylabel(r"$\mu^*$: sign change of $M_s$")
     ax.set_title(r"$M_s = \alpha^s + \beta^s - 1$: $> 0$ below each curve, $< 0$ above")
     ax.legend(frameon=False)
-    fig.tight_layout()
-    tmp = path.with_suffix(".tmp" + path.suffix)
-    fig.savefig(tmp, dpi=120)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    return _save(fig, path)
 
 
 def _save(fig, path: Path) -> Path:
