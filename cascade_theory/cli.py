@@ -64,6 +64,32 @@ def _build_parser() -> argparse.ArgumentParser:
     p_an.add_argument("--digits", default="30", help="significant digits (default 30)")
     p_an.add_argument("--json", action="store_true", help="print JSON")
 
+    p_table = sub.add_parser("table", help="a table of sigma over a grid of (d, lam, r)")
+    p_table.add_argument("--d", required=True, help="list and/or ranges, e.g. 2,3 or 1:5:1")
+    p_table.add_argument("--lam", required=True, help="list and/or ranges, e.g. 0,0.5,1")
+    p_table.add_argument("--r", required=True, help="list and/or ranges, e.g. 0:0.9:0.1")
+    p_table.add_argument("--digits", default="15", help="significant digits (default 15)")
+    p_table.add_argument("--format", default="latex", help="latex, csv or markdown")
+    p_table.add_argument("--certified", action="store_true", help="print only proved digits")
+    p_table.add_argument("--workers", default=None, help="processes (default: one per core)")
+    p_table.add_argument("--out", default=None, help="write here (atomically) instead of stdout")
+
+    p_tables = sub.add_parser("tables", help="the committed publication tables of tables/")
+    p_tables.add_argument("--write", action="store_true", help="regenerate the files")
+    p_tables.add_argument("--dir", default="tables", help="the folder (default tables)")
+    p_tables.add_argument("--workers", default=None, help="processes (default: one per core)")
+
+    p_plot = sub.add_parser("plot", help="figures: sigma-vs-r and the others (--list)")
+    p_plot.add_argument("name", nargs="?", help="the figure")
+    p_plot.add_argument("--out", default=None, help="file (.png or .pdf); default NAME.png")
+    p_plot.add_argument("--list", action="store_true", help="list the figures")
+
+    p_explore = sub.add_parser("explore", help="the interactive bounds explorer")
+    p_explore.add_argument("--d", default="3", help="initial d (1 to 10)")
+    p_explore.add_argument("--lam", default="1", help="initial lam (0 to 1)")
+    p_explore.add_argument("--r", default="0.5", help="initial r (0 to 0.999)")
+    p_explore.add_argument("--save", default=None, help="render headless to this file")
+
     p_prove = sub.add_parser("prove", help="the symbolic suite: proofs and certified signs")
     p_prove.add_argument("--json", action="store_true", help="print JSON")
 
@@ -208,6 +234,108 @@ def _cmd_an(args: argparse.Namespace) -> int:
     return 0
 
 
+def _progress_bar(total_hint: str):
+    """A rich progress bar as a ``progress(done, total)`` callback, and its context."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    bar = Progress(
+        total_hint,
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=_console(stderr=True),
+        transient=True,
+    )
+    task = bar.add_task(total_hint, total=None)
+
+    def update(done: int, total: int) -> None:
+        bar.update(task, completed=done, total=total)
+
+    return bar, update
+
+
+def _workers(text: str | None) -> int | None:
+    if text is None:
+        return None
+    value = _int_arg("workers", text)
+    if value < 1:
+        raise ParameterError("workers", text, "an integer >= 1")
+    return value
+
+
+def _cmd_table(args: argparse.Namespace) -> int:
+    from .params import check_digits
+    from .sweep import grid_points, parse_axis
+    from .tables import FORMATS, render, sigma_table, write_atomic
+
+    digits = check_digits(_int_arg("digits", args.digits))
+    if args.format not in FORMATS:
+        raise ParameterError("format", args.format, "one of " + ", ".join(FORMATS))
+    axes = [
+        parse_axis(text, name) for text, name in ((args.d, "d"), (args.lam, "lam"), (args.r, "r"))
+    ]
+    grid_points(*axes)  # refuse out-of-domain points before any work
+    workers = _workers(args.workers)
+    bar, update = _progress_bar("sigma grid")
+    with bar:
+        table = sigma_table(
+            *axes, digits=digits, certified=args.certified, workers=workers, progress=update
+        )
+    text = render(table, args.format)
+    if args.out:
+        write_atomic(args.out, text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def _cmd_tables(args: argparse.Namespace) -> int:
+    from .tables import changed_tables, publication_tables, write_tables
+
+    bar, update = _progress_bar("publication tables")
+    with bar:
+        tables = publication_tables(workers=_workers(args.workers), progress=update)
+    if args.write:
+        for path in write_tables(args.dir, tables):
+            print(path)
+        return 0
+    changed = changed_tables(args.dir, tables)
+    if changed:
+        print(f"cascade-theory: tables out of date: {', '.join(changed)}", file=sys.stderr)
+        return 1
+    print(f"{len(tables) * 3} files in {args.dir}/ are current")
+    return 0
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from .plots import FIGURES
+
+    if args.list or not args.name:
+        for name, (_, what) in FIGURES.items():
+            print(f"{name:14s} {what}")
+        return 0
+    if args.name not in FIGURES:
+        raise ParameterError("figure", args.name, "one of " + ", ".join(FIGURES))
+    out = args.out or f"{args.name}.png"
+    if not out.endswith((".png", ".pdf")):
+        raise ParameterError("out", out, "a file ending in .png or .pdf")
+    print(FIGURES[args.name][0](out))
+    return 0
+
+
+def _cmd_explore(args: argparse.Namespace) -> int:
+    from .explore import Explorer
+
+    if args.save and not args.save.endswith((".png", ".pdf")):
+        raise ParameterError("save", args.save, "a file ending in .png or .pdf")
+    explorer = Explorer(args.d, args.lam, args.r, interactive=args.save is None)
+    if args.save:
+        print(explorer.save(args.save))
+    else:  # pragma: no cover - needs a display
+        explorer.show()
+    return 0
+
+
 def _cmd_prove(args: argparse.Namespace) -> int:
     from .symbolic import prove_all
 
@@ -338,6 +466,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             "verify": _cmd_verify,
             "prove": _cmd_prove,
             "phi": _cmd_phi,
+            "table": _cmd_table,
+            "tables": _cmd_tables,
+            "plot": _cmd_plot,
+            "explore": _cmd_explore,
             "an": _cmd_an,
             "bench": _cmd_bench,
         }[args.command]

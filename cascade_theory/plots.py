@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["plot_lognormal", "plot_ms_sign_map", "plot_phi"]
+__all__ = ["FIGURES", "plot_lognormal", "plot_ms_sign_map", "plot_phi", "plot_sigma_vs_r"]
 
 
 def _pyplot():
@@ -125,3 +125,47 @@ def plot_lognormal(path: str | Path, ks=(5, 10, 20, 30, 40, 60, 80, 100, 140, 20
     ax.set_ylabel(r"$-\ln(1 - \phi(x))$")
     ax.legend(frameon=False)
     return _save(fig, path)
+
+
+def plot_sigma_vs_r(path: str | Path, n_r: int = 60) -> Path:
+    """Sigma against r for hard spheres and Maxwell molecules in d = 2, 3 (the paper's Fig. sigma).
+
+    Each curve sits in its band ``d + 1 + lam <= sigma <= d + 2 + lam`` (shaded);
+    values from :func:`~cascade_theory.exponent.sigma` at 15 digits.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> out = plot_sigma_vs_r(pathlib.Path(tempfile.mkdtemp()) / "s.pdf", n_r=4)
+    >>> out.stat().st_size > 0
+    True
+    """
+    from fractions import Fraction
+
+    from .exponent import sigma
+
+    plt = _pyplot()
+    path = Path(path)
+    rs = [Fraction(k, n_r) * Fraction(99, 100) for k in range(n_r + 1)]
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    styles = {(3, 1): "C3", (3, 0): "C1", (2, 1): "C0", (2, 0): "C2"}
+    for (d, lam), color in styles.items():
+        values = [float(sigma(d, lam, r, digits=15)) for r in rs]
+        x = [float(r) for r in rs]
+        ax.axhspan(d + 1 + lam, d + 2 + lam, color=color, alpha=0.08, lw=0)
+        name = "hard spheres" if lam == 1 else "Maxwell molecules"
+        ax.plot(x, values, color=color, label=f"d = {d}, {name} (lam = {lam})")
+    ax.set_xlabel("restitution coefficient r")
+    ax.set_ylabel(r"$\sigma$")
+    ax.set_xlim(0, 1)
+    ax.set_title(r"bands: $d + 1 + \lambda \leq \sigma \leq d + 2 + \lambda$", fontsize=10)
+    ax.legend(frameon=False, fontsize=8, loc="upper left")
+    return _save(fig, path)
+
+
+FIGURES = {
+    "sigma-vs-r": (plot_sigma_vs_r, "sigma against r, d = 2, 3, lam = 0, 1 (Fig. sigma)"),
+    "ms-sign-map": (plot_ms_sign_map, "where M_s changes sign for 1 < s < 2 (Sec. IV B)"),
+    "phi": (plot_phi, "the scaling function phi(x), lam = 1/2 and 1 (Fig. phix)"),
+    "lognormal": (plot_lognormal, "-ln(1 - phi) against (ln 1/x)^2 with the asymptotes"),
+}

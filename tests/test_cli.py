@@ -125,3 +125,23 @@ def test_phi_an_refusals(args, needle):
     out = run(*args)
     assert out.returncode == 2
     assert needle in out.stderr and len(out.stderr.strip().splitlines()) == 1
+
+
+def test_plot_list_and_render(tmp_path):
+    out = run("plot", "--list")
+    assert out.returncode == 0 and "sigma-vs-r" in out.stdout and "phi" in out.stdout
+    target = tmp_path / "s.pdf"
+    out = run("plot", "sigma-vs-r", "--out", str(target))
+    assert out.returncode == 0, out.stderr
+    assert target.read_bytes().startswith(b"%PDF")
+    out = run("plot", "nope")
+    assert out.returncode == 2 and "figure = nope" in out.stderr
+
+
+def test_explore_save(tmp_path):
+    target = tmp_path / "e.png"
+    out = run("explore", "--d", "2", "--lam", "0", "--r", "0.3", "--save", str(target))
+    assert out.returncode == 0, out.stderr
+    assert target.read_bytes().startswith(b"\x89PNG")
+    out = run("explore", "--d", "12", "--save", str(target))
+    assert out.returncode == 2 and "d = 12" in out.stderr

@@ -1,0 +1,204 @@
+"""The interactive bounds explorer: sigma inside its band, and the M_s that puts it there.
+
+``cascade-theory explore`` opens a window with sliders for ``d`` (1 to 10),
+``lam`` (0 to 1) and ``r`` (0 to 0.999).  The left panel shows sigma(r) for the
+current ``d`` and ``lam`` inside the band ``d + 1 + lam <= sigma <= d + 2 + lam``,
+the quasi-elastic asymptote ``d + 2 + lam - kappa (1 - r)`` and the current
+point; the right panel shows ``M_s(mu)`` for ``s = sigma - d - lam``: its
+angular average weighted by ``mu^(lam/2)`` vanishes (Eq. (root)), which is
+why sigma sits where it does.  The readout prints sigma to 12 digits from
+:func:`~cascade_theory.exponent.sigma`.
+
+The curve is recomputed in double precision (vectorised bisection on
+Eq. (main) with scipy's ``hyp2f1``), which keeps an update to a few
+milliseconds; ``Explorer.last_update_seconds`` records it.
+"""
+
+from __future__ import annotations
+
+import time
+from fractions import Fraction
+from pathlib import Path
+
+import mpmath
+import numpy as np
+
+from .params import ParameterError, Params
+
+__all__ = ["Explorer", "sigma_fast"]
+
+D_RANGE = (1.0, 10.0)
+LAM_RANGE = (0.0, 1.0)
+R_RANGE = (0.0, 0.999)
+
+
+def sigma_fast(d: float, lam: float, r) -> np.ndarray:
+    """sigma(d, lam, r) in double precision for an array of r (bisection on Eq. (main)).
+
+    Accurate to about 1e-12 away from the hard corners (``d -> 1`` with ``r -> 1``);
+    for display only: published numbers come from :func:`~cascade_theory.exponent.sigma`.
+
+    Examples
+    --------
+    >>> print(f"{sigma_fast(3.0, 1.0, [0.0])[0]:.10f}")
+    5.2336526144
+    """
+    from scipy.special import gammaln, hyp2f1
+
+    r = np.asarray(r, dtype=float)
+    if d == 1.0:
+        return np.full_like(r, 2.0 + lam)  # Eq. (sigma-1d)
+    p = (1 - r) / 2
+    q = 1 - p
+    b, c = (lam + 1) / 2, (d + lam) / 2
+    z = 1 - p * p
+
+    def G(s):  # Eq. (main) as q^s R(s) + 2F1 - 1 (see exponent.py)
+        logR = gammaln((lam + s + 1) / 2) + gammaln(c) - gammaln((lam + s + d) / 2) - gammaln(b)
+        return q**s * np.exp(logR) + hyp2f1(-s / 2, b, c, z) - 1
+
+    lo, hi = np.ones_like(r), np.full_like(r, 2.0)
+    for _ in range(52):  # G > 0 at s = 1, < 0 at s = 2, one root between (Sec. V)
+        mid = (lo + hi) / 2
+        positive = G(mid) > 0
+        lo, hi = np.where(positive, mid, lo), np.where(positive, hi, mid)
+    return d + lam + (lo + hi) / 2
+
+
+class Explorer:
+    """The explorer's figure, sliders and state (see the module docstring).
+
+    Parameters
+    ----------
+    d, lam, r : number or str
+        Initial values (within the slider ranges).
+    interactive : bool
+        ``True`` draws with pyplot (a window); ``False`` on an off-screen Agg canvas.
+
+    Examples
+    --------
+    >>> ex = Explorer(3, 1, 0.5)
+    >>> ex.set(r=0.0)
+    >>> ex.readout.get_text().split(" = ")[1][:12]
+    '5.2336526144'
+    """
+
+    def __init__(self, d=3, lam=1, r=0.5, *, interactive: bool = False, n_r: int = 80):
+        d0, lam0, r0 = (
+            self._check(d, "d", D_RANGE),
+            self._check(lam, "lam", LAM_RANGE),
+            self._check(r, "r", R_RANGE),
+        )
+        if interactive:
+            import matplotlib.pyplot as plt
+
+            self.figure = plt.figure(figsize=(11, 5.5))
+        else:
+            from matplotlib.backends.backend_agg import FigureCanvasAgg
+            from matplotlib.figure import Figure
+
+            self.figure = Figure(figsize=(11, 5.5))
+            FigureCanvasAgg(self.figure)
+        from matplotlib.widgets import Slider
+
+        fig = self.figure
+        self.ax_sigma = fig.add_axes((0.06, 0.32, 0.42, 0.6))
+        self.ax_ms = fig.add_axes((0.56, 0.32, 0.40, 0.6))
+        self.rs = np.linspace(0.0, R_RANGE[1], n_r)
+        self.sliders = {
+            "d": Slider(fig.add_axes((0.12, 0.17, 0.76, 0.03)), "d", *D_RANGE, valinit=d0),
+            "lam": Slider(fig.add_axes((0.12, 0.12, 0.76, 0.03)), "lam", *LAM_RANGE, valinit=lam0),
+            "r": Slider(fig.add_axes((0.12, 0.07, 0.76, 0.03)), "r", *R_RANGE, valinit=r0),
+        }
+        (self.curve,) = self.ax_sigma.plot([], [], color="C0", label="sigma(r)")
+        (self.asymptote,) = self.ax_sigma.plot(
+            [], [], "--", color="C1", label="d + 2 + lam - kappa (1 - r)"
+        )
+        (self.point,) = self.ax_sigma.plot([], [], "o", color="k")
+        self.band = None
+        self.ax_sigma.set_xlabel("r")
+        self.ax_sigma.set_ylabel("sigma")
+        self.ax_sigma.set_xlim(0, 1)
+        self.ax_sigma.legend(loc="upper left", frameon=False, fontsize=8)
+        (self.ms_line,) = self.ax_ms.plot([], [], color="C3")
+        self.ax_ms.axhline(0, color="0.5", lw=0.8)
+        self.ax_ms.set_xlabel("mu = cos^2(theta)")
+        self.ax_ms.set_xlim(0, 1)
+        self.readout = fig.text(0.06, 0.01, "", family="monospace", fontsize=10)
+        self.last_update_seconds = 0.0
+        for slider in self.sliders.values():
+            slider.on_changed(self.update)
+        self.update()
+
+    @staticmethod
+    def _check(value, name: str, allowed: tuple[float, float]) -> float:
+        from .params import exact
+
+        x = float(exact(value, name))
+        if not allowed[0] <= x <= allowed[1]:
+            raise ParameterError(name, value, f"{allowed[0]:g} <= {name} <= {allowed[1]:g}")
+        return x
+
+    @property
+    def values(self) -> tuple[float, float, float]:
+        """The current ``(d, lam, r)``."""
+        return tuple(float(self.sliders[k].val) for k in ("d", "lam", "r"))
+
+    def set(self, d=None, lam=None, r=None) -> None:
+        """Move sliders programmatically (each move triggers an update, as a drag would)."""
+        for name, value in (("d", d), ("lam", lam), ("r", r)):
+            if value is not None:
+                allowed = {"d": D_RANGE, "lam": LAM_RANGE, "r": R_RANGE}[name]
+                self.sliders[name].set_val(self._check(value, name, allowed))
+
+    def update(self, _=None) -> None:
+        """Recompute every artist from the sliders."""
+        from .collision import alpha_np, beta_np
+        from .exponent import quasi_elastic_kappa, sigma
+
+        start = time.perf_counter()
+        d, lam, r = self.values
+        curve = sigma_fast(d, lam, self.rs)
+        self.curve.set_data(self.rs, curve)
+        if self.band is not None:
+            self.band.remove()
+        self.band = self.ax_sigma.axhspan(d + 1 + lam, d + 2 + lam, color="C0", alpha=0.1)
+        if d > 1:
+            kappa = float(quasi_elastic_kappa(Fraction(d), Fraction(lam), digits=15))
+            self.asymptote.set_data(self.rs, d + 2 + lam - kappa * (1 - self.rs))
+        else:
+            self.asymptote.set_data([], [])
+        P = Params(Fraction(d), Fraction(lam), Fraction(r))
+        self.current_sigma = sigma(P, None, None, digits=12)
+        value = float(self.current_sigma)
+        self.point.set_data([r], [value])
+        self.ax_sigma.set_ylim(d + lam + 0.9, d + lam + 2.1)
+        s = value - d - lam
+        mu = np.linspace(0, 1, 401)
+        p = (1 - r) / 2
+        ms = alpha_np(mu, p) ** s + beta_np(mu, p) ** s - 1
+        self.ms_line.set_data(mu, ms)
+        span = max(float(np.max(np.abs(ms))), 1e-6)
+        self.ax_ms.set_ylim(-1.1 * span, 1.1 * span)
+        self.ax_ms.set_title(f"M_s(mu), s = sigma - d - lam = {s:.6f}", fontsize=10)
+        self.readout.set_text(
+            f"sigma(d={d:.4g}, lam={lam:.4g}, r={r:.4g}) = "
+            f"{mpmath.nstr(self.current_sigma, 12, strip_zeros=False)}    "
+            f"bounds {d + 1 + lam:.4g} <= sigma <= {d + 2 + lam:.4g}"
+        )
+        self.last_update_seconds = time.perf_counter() - start
+        self.figure.canvas.draw_idle()
+
+    def save(self, path: str | Path) -> Path:
+        """Render the figure to a file (PNG or PDF by extension)."""
+        path = Path(path)
+        tmp = path.with_suffix(".tmp" + path.suffix)
+        self.figure.savefig(tmp, dpi=110)
+        tmp.replace(path)
+        return path
+
+    def show(self) -> None:  # pragma: no cover - needs a display
+        """Open the window (blocks until it is closed)."""
+        import matplotlib.pyplot as plt
+
+        plt.show()

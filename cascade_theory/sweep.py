@@ -1,0 +1,210 @@
+"""Sweeps over grids of (d, lam, r): any ``concurrent.futures.Executor``, results in grid order.
+
+A sweep is a list of independent tasks.  With ``workers=1`` (and no executor)
+they run in this process; otherwise on the given executor, or on a local
+process pool with one worker per core.  Every task returns decimal strings,
+so the results are identical whatever ran them and in whatever order they
+finished; they are put back in grid order.
+
+On a cluster
+------------
+A ``dask.distributed.Client`` can be passed as the executor (its
+``get_executor()`` view is a ``concurrent.futures.Executor``), so a sweep runs
+on a Dask cluster unchanged (``pip install "cascade_theory[distributed]"``)::
+
+    from dask.distributed import Client
+    client = Client("tcp://scheduler-host:8786")   # or Client(LocalCluster())
+    rows = sweep_sigma(points, digits=60, executor=client)
+
+The workers need ``cascade_theory`` installed in the same version.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from decimal import Decimal, InvalidOperation
+from fractions import Fraction
+
+import mpmath
+
+from .params import ParameterError, Params, check_digits, exact
+
+__all__ = [
+    "grid_points",
+    "parse_axis",
+    "run_tasks",
+    "sigma_task",
+    "sweep_sigma",
+]
+
+
+def parse_axis(text: str, name: str) -> list[Fraction]:
+    """Read an axis: a comma-separated list and/or ``start:stop:step`` ranges, exactly.
+
+    A range includes ``stop`` when it falls on the grid; ranges are exact decimals.
+
+    Examples
+    --------
+    >>> [str(x) for x in parse_axis("0:0.3:0.1", "r")]
+    ['0', '1/10', '1/5', '3/10']
+    >>> [str(x) for x in parse_axis("2,3", "d")]
+    ['2', '3']
+    """
+    values: list[Fraction] = []
+    for part in str(text).split(","):
+        part = part.strip()
+        if not part:
+            raise ParameterError(name, text, "a list such as 0,0.5,1 or a range start:stop:step")
+        if ":" in part:
+            bits = part.split(":")
+            if len(bits) != 3:
+                raise ParameterError(name, part, "a range start:stop:step")
+            try:
+                start, stop, step = (Fraction(Decimal(b.strip())) for b in bits)
+            except (InvalidOperation, ValueError):
+                raise ParameterError(name, part, "a range of exact decimals") from None
+            if step <= 0 or stop < start:
+                raise ParameterError(name, part, "a range with step > 0 and stop >= start")
+            count = int((stop - start) / step)
+            if count > 100000:
+                raise ParameterError(name, part, "a range of at most 100000 points")
+            values.extend(start + k * step for k in range(count + 1))
+        else:
+            values.append(exact(part, name))
+    return values
+
+
+def grid_points(ds: Iterable[object], lams: Iterable[object], rs: Iterable[object]) -> list[Params]:
+    """All (d, lam, r) of the grid, in order, validated before any work starts.
+
+    Examples
+    --------
+    >>> len(grid_points([2, 3], [0, 1], ["0", "0.5"]))
+    8
+    """
+    return [Params(d, lam, r) for d in ds for lam in lams for r in rs]
+
+
+def sigma_task(args: tuple[Fraction, Fraction, Fraction, int, bool]) -> dict:
+    """One grid point: sigma (and, if asked, its certified enclosure) as decimal strings.
+
+    Examples
+    --------
+    >>> sigma_task((Fraction(3), Fraction(1), Fraction(0), 10, False))["sigma"]
+    '5.233652614'
+    """
+    from .exponent import sigma, sigma_enclosure
+    from .precision import decimal_outward
+
+    d, lam, r, digits, certified = args
+    P = Params(d, lam, r)
+    value = sigma(P, None, None, digits=digits)
+    row = {
+        "d": str(d),
+        "lam": str(lam),
+        "r": str(r),
+        "sigma": mpmath.nstr(value, digits, strip_zeros=False),
+    }
+    if certified:
+        enc = sigma_enclosure(P, None, None, digits=digits)
+        row["lower"] = decimal_outward(enc.lower, digits + 5, "down")
+        row["upper"] = decimal_outward(enc.upper, digits + 5, "up")
+    return row
+
+
+def _ignore_sigint() -> None:
+    """Pool workers leave Ctrl-C to the parent, which cancels the sweep and exits cleanly."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def run_tasks(
+    fn: Callable,
+    tasks: Sequence,
+    *,
+    executor: Executor | None = None,
+    workers: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> list:
+    """Run ``fn`` over ``tasks``; return the results in task order.
+
+    Parameters
+    ----------
+    fn : callable
+        A picklable (module-level) function of one task.
+    tasks : sequence
+        The tasks.
+    executor : concurrent.futures.Executor, optional
+        Where to run (a process pool, a ``dask.distributed.Client``, ...).
+    workers : int, optional
+        Without an executor: 1 runs in this process; more starts a local process
+        pool of that size; the default is one worker per core.
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each task.
+
+    Examples
+    --------
+    >>> run_tasks(abs, [-2, 1, -3], workers=1)
+    [2, 1, 3]
+    """
+    total = len(tasks)
+    if workers is not None and (isinstance(workers, bool) or int(workers) < 1):
+        raise ParameterError("workers", workers, "an integer >= 1")
+    if executor is None and (workers == 1 or total <= 1):
+        out = []
+        for k, task in enumerate(tasks):
+            out.append(fn(task))
+            if progress:
+                progress(k + 1, total)
+        return out
+    own = executor is None
+    if hasattr(executor, "get_executor"):  # a dask.distributed Client: its Executor view
+        executor = executor.get_executor()
+    if own:
+        executor = ProcessPoolExecutor(
+            max_workers=workers or os.cpu_count() or 1, initializer=_ignore_sigint
+        )
+    results: list = [None] * total
+    futures = {}
+    try:
+        futures = {executor.submit(fn, task): k for k, task in enumerate(tasks)}
+        for done, future in enumerate(as_completed(futures), start=1):
+            results[futures[future]] = future.result()
+            if progress:
+                progress(done, total)
+    except BaseException:
+        for future in futures:
+            future.cancel()
+        if own:
+            executor.shutdown(wait=False, cancel_futures=True)
+            own = False
+        raise
+    finally:
+        if own:
+            executor.shutdown()
+    return results
+
+
+def sweep_sigma(
+    points: Sequence[Params],
+    *,
+    digits: int = 30,
+    certified: bool = False,
+    executor: Executor | None = None,
+    workers: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> list[dict]:
+    """Sigma at every grid point (see :func:`run_tasks` for where it runs).
+
+    Examples
+    --------
+    >>> rows = sweep_sigma(grid_points([2], [1], [0]), digits=8, workers=1)
+    >>> rows[0]["sigma"]
+    '4.1492192'
+    """
+    digits = check_digits(digits)
+    tasks = [(P.d, P.lam, P.r, digits, certified) for P in points]
+    return run_tasks(sigma_task, tasks, executor=executor, workers=workers, progress=progress)

@@ -1,0 +1,365 @@
+"""Publication tables: LaTeX (booktabs + siunitx), CSV and Markdown, byte-for-byte reproducible.
+
+Nothing in a table depends on the run: no dates, no timings, no machine; the
+comment line names the toolkit version and the method.  With certified
+values only the digits the Arb enclosure proves are printed: the value
+rounded to ``k`` significant digits is printed when both ends of the
+enclosure round to it (rounding is monotone, so the true value does too).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass
+from decimal import ROUND_HALF_EVEN, Decimal, localcontext
+from fractions import Fraction
+from pathlib import Path
+
+import mpmath
+
+from . import __version__
+from .params import ParameterError, check_digits
+from .sweep import grid_points, sweep_sigma
+
+__all__ = [
+    "FORMATS",
+    "Table",
+    "exact_decimal",
+    "kappa_table",
+    "proven_digits",
+    "publication_tables",
+    "render",
+    "sigma_table",
+    "write_atomic",
+    "write_tables",
+]
+
+FORMATS = ("latex", "csv", "markdown")
+_EXT = {"latex": "tex", "csv": "csv", "markdown": "md"}
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table: column headers (LaTeX and plain), rows of strings, caption and method."""
+
+    name: str
+    caption: str
+    method: str
+    latex_headers: tuple[str, ...]
+    headers: tuple[str, ...]
+    rows: tuple[tuple[str, ...], ...]
+
+
+def exact_decimal(x: Fraction) -> str:
+    """A parameter as an exact decimal (``1/4 -> 0.25``), or ``a/b`` if it does not terminate.
+
+    Examples
+    --------
+    >>> exact_decimal(Fraction(99, 100)), exact_decimal(Fraction(1, 3))
+    ('0.99', '1/3')
+    """
+    den = x.denominator
+    for prime in (2, 5):
+        while den % prime == 0:
+            den //= prime
+    if den != 1:
+        return f"{x.numerator}/{x.denominator}"
+    with localcontext() as ctx:
+        ctx.prec = 100
+        text = format(Decimal(x.numerator) / Decimal(x.denominator), "f")
+    return text.rstrip("0").rstrip(".") if "." in text else text
+
+
+def proven_digits(lower: str, upper: str, digits: int) -> str:
+    """The value to the most significant digits (at most ``digits``) that both bounds round to.
+
+    Examples
+    --------
+    >>> proven_digits("4.14921916661", "4.14921916663", 15)
+    '4.1492191666'
+    >>> proven_digits("2", "2", 5)
+    '2.0000'
+    """
+    lo, hi = Decimal(lower), Decimal(upper)
+    with localcontext() as ctx:
+        ctx.prec = max(len(lower), len(upper), digits) + 20
+        for k in range(digits, 0, -1):
+            a, b = _round_sig(lo, k), _round_sig(hi, k)
+            if a == b:
+                return _fixed(a, k)
+    raise ParameterError("enclosure", f"[{lower}, {upper}]", "a width that proves one digit")
+
+
+def _round_sig(x: Decimal, k: int) -> Decimal:
+    if x == 0:
+        return Decimal(0)
+    exponent = x.adjusted() - k + 1
+    return x.quantize(Decimal(1).scaleb(exponent), rounding=ROUND_HALF_EVEN)
+
+
+def _fixed(x: Decimal, k: int) -> str:
+    places = max(0, k - 1 - x.adjusted())
+    return format(x.quantize(Decimal(1).scaleb(-places)), "f")
+
+
+def _table_format(cells: Sequence[str]) -> str:
+    """Siunitx ``table-format`` wide enough for every numeric cell."""
+    ints, decs, exps, sign = 1, 0, 0, False
+    for cell in cells:
+        if cell.startswith("{"):
+            continue
+        mant, _, exp = cell.lower().partition("e")
+        if mant.startswith("-"):
+            sign, mant = True, mant[1:]
+        whole, _, frac = mant.partition(".")
+        ints, decs = max(ints, len(whole)), max(decs, len(frac))
+        if exp:
+            exps = max(exps, len(exp.lstrip("+-")))
+    fmt = ("-" if sign else "") + f"{ints}.{decs}"
+    return fmt + (f"e-{exps}" if exps else "")
+
+
+def render(table: Table, fmt: str) -> str:
+    """The table as ``latex``, ``csv`` or ``markdown`` text (ends with a newline).
+
+    Examples
+    --------
+    >>> t = Table("t", "A caption.", "a method", ("$n$",), ("n",), (("1",), ("2",)))
+    >>> print(render(t, "csv"), end="")
+    n
+    1
+    2
+    """
+    if fmt not in FORMATS:
+        raise ParameterError("format", fmt, "one of " + ", ".join(FORMATS))
+    if fmt == "csv":
+        lines = [",".join(table.headers)]
+        lines += [",".join(c.strip("{}") for c in row) for row in table.rows]
+        return "\n".join(lines) + "\n"
+    if fmt == "markdown":
+        lines = [
+            f"<!-- cascade_theory {__version__}: {table.method} -->",
+            "",
+            f"**{table.caption}**",
+            "",
+            "| " + " | ".join(table.headers) + " |",
+            "|" + "|".join("---:" for _ in table.headers) + "|",
+        ]
+        lines += ["| " + " | ".join(c.strip("{}") for c in row) + " |" for row in table.rows]
+        return "\n".join(lines) + "\n"
+    columns = list(zip(*table.rows, strict=True)) if table.rows else [()] * len(table.headers)
+    spec = " ".join(f"S[table-format={_table_format(col)}]" for col in columns)
+    lines = [
+        f"% cascade_theory {__version__}: {table.method}",
+        "\\begin{table}",
+        "\\centering",
+        f"\\caption{{{table.caption}}}",
+        f"\\label{{tab:{table.name}}}",
+        f"\\begin{{tabular}}{{{spec}}}",
+        "\\toprule",
+        " & ".join(f"{{{h}}}" for h in table.latex_headers) + " \\\\",
+        "\\midrule",
+    ]
+    lines += [" & ".join(row) + " \\\\" for row in table.rows]
+    lines += ["\\bottomrule", "\\end{tabular}", "\\end{table}"]
+    return "\n".join(lines) + "\n"
+
+
+def write_atomic(path: str | Path, text: str) -> Path:
+    """Write ``text`` to ``path`` atomically: a temporary file in the same folder, then rename.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> p = write_atomic(pathlib.Path(tempfile.mkdtemp()) / "t.csv", "a,b")
+    >>> p.read_text()
+    'a,b'
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+# ---------------------------------------------------------------- builders ----
+def sigma_table(
+    ds,
+    lams,
+    rs,
+    *,
+    digits: int = 15,
+    certified: bool = False,
+    name: str = "sigma",
+    executor: Executor | None = None,
+    workers: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> Table:
+    """sigma(d, lam, r) over a grid, one row per point (validated before any work).
+
+    Examples
+    --------
+    >>> t = sigma_table([2], [1], [0], digits=6, workers=1)
+    >>> t.rows
+    (('2', '1', '0', '4.14922'),)
+    """
+    digits = check_digits(digits)
+    points = grid_points(ds, lams, rs)
+    rows = sweep_sigma(
+        points,
+        digits=digits,
+        certified=certified,
+        executor=executor,
+        workers=workers,
+        progress=progress,
+    )
+    out = []
+    for P, row in zip(points, rows, strict=True):
+        value = proven_digits(row["lower"], row["upper"], digits) if certified else row["sigma"]
+        out.append((exact_decimal(P.d), exact_decimal(P.lam), exact_decimal(P.r), value))
+    how = (
+        "digits proved by an Arb enclosure of the root of Eq. (main)"
+        if certified
+        else "root of Eq. (main), verified by its residual at a second precision"
+    )
+    return Table(
+        name,
+        f"Tail exponent $\\sigma(d, \\lambda, r)$ of $f(v) \\sim v^{{-\\sigma}}$, "
+        f"{'certified, ' if certified else ''}{digits} significant digits.",
+        f"sigma(d, lam, r), {how}, {digits} significant digits",
+        ("$d$", "$\\lambda$", "$r$", "$\\sigma$"),
+        ("d", "lam", "r", "sigma"),
+        tuple(out),
+    )
+
+
+def kappa_table(ds, lams, *, digits: int = 30, name: str = "kappa") -> Table:
+    """The quasi-elastic coefficient ``kappa(d, lam)`` (``sigma ~ d + 2 + lam - kappa (1 - r)``).
+
+    ``kappa`` diverges like ``1/(d - 1)`` at ``d = 1``; those rows say so.
+
+    Examples
+    --------
+    >>> kappa_table([3], [1], digits=5).rows
+    (('3', '1', '2.0000'),)
+    """
+    from .exponent import quasi_elastic_kappa
+
+    digits = check_digits(digits)
+    rows = []
+    for d in ds:
+        for lam in lams:
+            dd, ll = Fraction(d), Fraction(lam)
+            if dd == 1:
+                value = "{diverges}"
+            else:
+                value = mpmath.nstr(
+                    quasi_elastic_kappa(dd, ll, digits=digits), digits, strip_zeros=False
+                )
+            rows.append((exact_decimal(dd), exact_decimal(ll), value))
+    return Table(
+        name,
+        "Quasi-elastic coefficient $\\kappa(d, \\lambda)$ of "
+        f"$\\sigma = d + 2 + \\lambda - \\kappa (1 - r) + O((1 - r)^2)$, {digits} significant "
+        "digits; $\\kappa \\sim 1/(d - 1)$ diverges at $d = 1$.",
+        f"kappa(d, lam), closed form in digamma functions (sympy-derived), {digits} digits, "
+        "confirmed at a second precision",
+        ("$d$", "$\\lambda$", "$\\kappa$"),
+        ("d", "lam", "kappa"),
+        tuple(rows),
+    )
+
+
+def a_n_table(lams=(Fraction(1), Fraction(1, 2)), n_max: int = 12, *, digits: int = 25) -> Table:
+    """The coefficients ``a_n`` of the scaling function (Eq. (an-g)) for several lam.
+
+    Examples
+    --------
+    >>> a_n_table([Fraction(1)], 1, digits=6).rows
+    (('1', '3.46275'),)
+    """
+    from .cutoff import a_n
+
+    digits = check_digits(digits)
+    rows = []
+    for n in range(1, n_max + 1):
+        cells = [str(n)]
+        for lam in lams:
+            value = a_n(n, lam, digits=digits)
+            cells.append(mpmath.nstr(value, digits, strip_zeros=False, min_fixed=-2, max_fixed=3))
+        rows.append(tuple(cells))
+    return Table(
+        "a_n",
+        "Coefficients $a_n$ of the scaling function "
+        "$\\phi(x) = \\sum_n a_n \\exp[-(2^n x)^\\lambda]$, "
+        f"{digits} significant digits.",
+        f"a_n = (-1)^(n-1) q^(n(n-1)/2) / [(q;q)_(n-1) (q;q)_oo], q = 2^-lam, modular form "
+        f"of (q;q)_oo, {digits} digits, confirmed at a second precision",
+        ("$n$", *(f"$a_n(\\lambda = {exact_decimal(Fraction(lam))})$" for lam in lams)),
+        ("n", *(f"a_n(lam={exact_decimal(Fraction(lam))})" for lam in lams)),
+        tuple(rows),
+    )
+
+
+def publication_tables(
+    *, executor: Executor | None = None, workers: int | None = None, progress=None
+) -> list[Table]:
+    """The four committed tables of ``tables/`` (see the README there)."""
+    F = Fraction
+    lams5 = [F(0), F(1, 4), F(1, 2), F(3, 4), F(1)]
+    rs = [F(k, 10) for k in range(10)] + [F(99, 100)]
+    lams3 = [F(0), F(1, 2), F(1)]
+    return [
+        sigma_table(
+            range(1, 6),
+            lams5,
+            rs,
+            digits=15,
+            name="sigma-grid",
+            executor=executor,
+            workers=workers,
+            progress=progress,
+        ),
+        sigma_table(
+            range(1, 11),
+            lams3,
+            [F(0)],
+            digits=30,
+            certified=True,
+            name="sigma-inelastic-certified",
+            executor=executor,
+            workers=workers,
+        ),
+        kappa_table(range(1, 11), lams3, digits=30, name="kappa"),
+        a_n_table(digits=25),
+    ]
+
+
+def write_tables(directory: str | Path, tables: Sequence[Table]) -> list[Path]:
+    """Write every table in every format (atomically); returns the paths."""
+    out = []
+    for table in tables:
+        for fmt in FORMATS:
+            path = Path(directory) / f"{table.name}.{_EXT[fmt]}"
+            out.append(write_atomic(path, render(table, fmt)))
+    return out
+
+
+def changed_tables(directory: str | Path, tables: Sequence[Table]) -> list[str]:
+    """Files in ``directory`` that differ from what the code produces (empty: all current)."""
+    changed = []
+    for table in tables:
+        for fmt in FORMATS:
+            path = Path(directory) / f"{table.name}.{_EXT[fmt]}"
+            if not path.exists() or path.read_text(encoding="utf-8") != render(table, fmt):
+                changed.append(path.name)
+    return changed

@@ -1,0 +1,64 @@
+import mpmath
+import numpy as np
+import pytest
+
+from cascade_theory.explore import Explorer, sigma_fast
+from cascade_theory.exponent import quasi_elastic_kappa, sigma
+from cascade_theory.params import ParameterError
+
+
+@pytest.fixture(scope="module")
+def explorer():
+    return Explorer(3, 1, 0.5)
+
+
+def test_sliders_drive_the_plot(explorer):
+    explorer.set(d=2.0, lam=0.0, r=0.9)
+    d, lam, r = explorer.values
+    assert (d, lam, r) == (2.0, 0.0, 0.9)
+    xs, ys = explorer.curve.get_data()
+    for k in (0, 20, 40, 79):  # plotted sigma(r) against the exponent module
+        ref = float(sigma(d, lam, float(xs[k]), digits=15))
+        assert abs(ys[k] - ref) < 1e-10
+    px, py = explorer.point.get_data()
+    assert px[0] == r and abs(py[0] - float(sigma(2, 0, 0.9, digits=15))) < 1e-12
+    text = explorer.readout.get_text()
+    assert mpmath.nstr(sigma(2, 0, 0.9, digits=12), 12) in text
+
+
+def test_band_asymptote_and_ms(explorer):
+    explorer.set(d=3.0, lam=1.0, r=0.5)
+    xs, ys = explorer.asymptote.get_data()
+    kappa = float(quasi_elastic_kappa(3, 1))
+    assert np.allclose(ys, 6 - kappa * (1 - xs))
+    assert all(5 <= y <= 6 for y in explorer.curve.get_data()[1])  # inside the band
+    mu, ms = explorer.ms_line.get_data()
+    assert ms[0] == pytest.approx(0, abs=1e-12)  # M_s = 0 at grazing impact
+    assert ms[-1] < 0  # head-on: M_s < 0 for s > 1
+    assert np.any(ms > 0)  # both signs (1 < s < 2, p > 0)
+
+
+def test_one_dimension(explorer):
+    explorer.set(d=1.0, lam=0.5)
+    assert np.allclose(explorer.curve.get_data()[1], 2.5)  # Eq. (sigma-1d)
+    assert len(explorer.asymptote.get_data()[0]) == 0  # kappa diverges at d = 1
+
+
+def test_save_headless(explorer, tmp_path):
+    out = explorer.save(tmp_path / "e.png")
+    assert out.stat().st_size > 10000
+
+
+def test_refusals():
+    with pytest.raises(ParameterError, match="d = 11"):
+        Explorer(11, 1, 0.5)
+    with pytest.raises(ParameterError, match="r = 1"):
+        Explorer(3, 1, 1)
+
+
+def test_sigma_fast_agrees_with_sigma():
+    rs = np.linspace(0, 0.999, 7)
+    for d, lam in ((1.5, 0.5), (10.0, 1.0)):
+        fast = sigma_fast(d, lam, rs)
+        ref = [float(sigma(d, lam, float(r), digits=15)) for r in rs]
+        assert np.max(np.abs(fast - ref)) < 1e-10
