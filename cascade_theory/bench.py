@@ -18,7 +18,7 @@ from .exponent import _Equation, sigma, sigma_enclosure
 from .params import Params, check_digits
 from .precision import to_mpf
 
-__all__ = ["bench_phi", "bench_sigma", "best_time"]
+__all__ = ["bench_phi", "bench_sigma", "bench_sweep", "best_time"]
 
 
 def best_time(fn: Callable[[], object], *, repeat: int = 3, min_time: float = 0.05) -> float:
@@ -188,4 +188,99 @@ def bench_phi(
                 "within_target": res.working_dps <= 1.1 * need + 30,
             }
         )
+    return rows
+
+
+def bench_sweep(digits: int = 60, *, quick: bool = False) -> list[dict]:
+    """Sweep time against workers: a 48-point grid of sigma at ``digits`` digits.
+
+    The grid is d in {2, 3, 4, 5}, lam in {0, 1/2, 1}, r in {0, 0.3, 0.6, 0.9}.
+    Rows: warm (best of several runs after a warm-up, so mpmath's caches are
+    filled) with 1 worker (in process), 2 workers on a fresh pool per sweep (what
+    ``--workers 2`` costs) and 2 workers on a persistent pool; and cold, one
+    ``cascade-theory table`` process per worker count, as a user runs it.
+
+    Examples
+    --------
+    >>> rows = bench_sweep(8, quick=True)
+    >>> [r["quantity"] for r in rows][:2]
+    ['sweep', 'sweep']
+    """
+    import subprocess
+    import sys
+    from concurrent.futures import ProcessPoolExecutor
+
+    from .sweep import _ignore_sigint, grid_points, sweep_sigma
+
+    check_digits(digits)
+    points = grid_points([2, 3, 4, 5], [0, "0.5", 1], [0, "0.3", "0.6", "0.9"])
+    repeat = 1 if quick else 5
+    sweep_sigma(points, digits=digits, workers=1)  # warm-up
+    rows = []
+    one = best_time(
+        lambda: sweep_sigma(points, digits=digits, workers=1), repeat=repeat, min_time=0
+    )
+    two = best_time(
+        lambda: sweep_sigma(points, digits=digits, workers=2), repeat=repeat, min_time=0
+    )
+    with ProcessPoolExecutor(2, initializer=_ignore_sigint) as pool:
+        sweep_sigma(points, digits=digits, executor=pool)
+        kept = best_time(
+            lambda: sweep_sigma(points, digits=digits, executor=pool), repeat=repeat, min_time=0
+        )
+    for label, workers, seconds in (
+        ("warm", 1, one),
+        ("warm, fresh pool", 2, two),
+        ("warm, persistent pool", 2, kept),
+    ):
+        rows.append(
+            {
+                "quantity": "sweep",
+                "mode": label,
+                "workers": workers,
+                "points": 48,
+                "digits": digits,
+                "seconds": seconds,
+                "speedup": one / seconds,
+            }
+        )
+    if not quick:
+        cold = {}
+        for workers in (1, 2):
+            start = time.perf_counter()
+            subprocess.run(
+                [
+                    sys.executable,
+                    "-m",
+                    "cascade_theory",
+                    "table",
+                    "--d",
+                    "2:5:1",
+                    "--lam",
+                    "0,0.5,1",
+                    "--r",
+                    "0:0.9:0.3",
+                    "--digits",
+                    str(digits),
+                    "--format",
+                    "csv",
+                    "--workers",
+                    str(workers),
+                ],
+                check=True,
+                capture_output=True,
+            )
+            cold[workers] = time.perf_counter() - start
+        for workers in (1, 2):
+            rows.append(
+                {
+                    "quantity": "sweep",
+                    "mode": "cold CLI process",
+                    "workers": workers,
+                    "points": 48,
+                    "digits": digits,
+                    "seconds": cold[workers],
+                    "speedup": cold[1] / cold[workers],
+                }
+            )
     return rows

@@ -94,7 +94,9 @@ def _build_parser() -> argparse.ArgumentParser:
     p_prove.add_argument("--json", action="store_true", help="print JSON")
 
     p_bench = sub.add_parser("bench", help="what accuracy costs: timing benchmarks")
-    p_bench.add_argument("topics", nargs="*", default=[], help="topics: sigma, phi (default all)")
+    p_bench.add_argument(
+        "topics", nargs="*", default=[], help="topics: sigma, phi, sweep (default all)"
+    )
     p_bench.add_argument("--digits", default=None, help="comma-separated list of digits")
     p_bench.add_argument("--quick", action="store_true", help="small sizes only")
     p_bench.add_argument("--max", action="store_true", help="include 5000 digits")
@@ -377,12 +379,12 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     import os
     import platform
 
-    from .bench import bench_phi, bench_sigma
+    from .bench import bench_phi, bench_sigma, bench_sweep
 
-    topics = args.topics or ["sigma", "phi"]
-    unknown = [t for t in topics if t not in ("sigma", "phi")]
+    topics = args.topics or ["sigma", "phi", "sweep"]
+    unknown = [t for t in topics if t not in ("sigma", "phi", "sweep")]
     if unknown:
-        raise ParameterError("topic", unknown[0], "one of: sigma, phi")
+        raise ParameterError("topic", unknown[0], "one of: sigma, phi, sweep")
     explicit = tuple(_int_arg("digits", x) for x in args.digits.split(",")) if args.digits else None
     rows = []
 
@@ -395,6 +397,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     if "phi" in topics:
         ks = (10, 25, 50, 100) if args.quick else (10, 25, 50, 100, 150, 200)
         rows += bench_phi(digits_for((15, 50, 200, 1000, 2000)), ks, quick=args.quick)
+    if "sweep" in topics:
+        rows += bench_sweep(60, quick=args.quick)
     machine = {
         "python": platform.python_version(),
         "machine": platform.machine(),
@@ -431,7 +435,17 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                 f"{fr:.1f}" if fr is not None else "",
             )
         console.print(table)
-    phi_rows = [r for r in rows if r["quantity"] != "sigma"]
+    sweep_rows = [r for r in rows if r["quantity"] == "sweep"]
+    if sweep_rows:
+        table = Table(title="48-point sigma grid at 60 digits: time against workers")
+        for col in ("mode", "workers", "seconds", "speedup"):
+            table.add_column(col, justify="right")
+        for r in sweep_rows:
+            table.add_row(
+                r["mode"], str(r["workers"]), f"{r['seconds']:.3g}", f"{r['speedup']:.2f}"
+            )
+        console.print(table)
+    phi_rows = [r for r in rows if r["quantity"] not in ("sigma", "sweep")]
     if phi_rows:
         table = Table(title="phi, 1 - phi and a_n: time against digits and x")
         for col in ("quantity", "x / n", "lam", "digits", "seconds", "working dps", "depth"):

@@ -163,16 +163,33 @@ def run_tasks(
     own = executor is None
     if hasattr(executor, "get_executor"):  # a dask.distributed Client: its Executor view
         executor = executor.get_executor()
+    first = None
     if own:
+        # Run the first task here before starting the pool: forked workers then inherit
+        # warm caches (imports, mpmath constants) instead of each paying for them.
+        first = fn(tasks[0])
+        if progress:
+            progress(1, total)
         executor = ProcessPoolExecutor(
             max_workers=workers or os.cpu_count() or 1, initializer=_ignore_sigint
         )
+    n_workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
+    start = 0 if first is None else 1
+    size = max(1, -(-(total - start) // (4 * n_workers)))  # about four chunks per worker
+    chunks = [list(range(k, min(k + size, total))) for k in range(start, total, size)]
     results: list = [None] * total
+    if first is not None:
+        results[0] = first
     futures = {}
     try:
-        futures = {executor.submit(fn, task): k for k, task in enumerate(tasks)}
-        for done, future in enumerate(as_completed(futures), start=1):
-            results[futures[future]] = future.result()
+        futures = {
+            executor.submit(_run_chunk, fn, [tasks[k] for k in chunk]): chunk for chunk in chunks
+        }
+        done = start
+        for future in as_completed(futures):
+            for k, value in zip(futures[future], future.result(), strict=True):
+                results[k] = value
+            done += len(futures[future])
             if progress:
                 progress(done, total)
     except BaseException:
@@ -186,6 +203,10 @@ def run_tasks(
         if own:
             executor.shutdown()
     return results
+
+
+def _run_chunk(fn: Callable, tasks: list) -> list:
+    return [fn(task) for task in tasks]
 
 
 def sweep_sigma(

@@ -32,7 +32,7 @@ def test_band_asymptote_and_ms(explorer):
     kappa = float(quasi_elastic_kappa(3, 1))
     assert np.allclose(ys, 6 - kappa * (1 - xs))
     assert all(5 <= y <= 6 for y in explorer.curve.get_data()[1])  # inside the band
-    mu, ms = explorer.ms_line.get_data()
+    _, ms = explorer.ms_line.get_data()
     assert ms[0] == pytest.approx(0, abs=1e-12)  # M_s = 0 at grazing impact
     assert ms[-1] < 0  # head-on: M_s < 0 for s > 1
     assert np.any(ms > 0)  # both signs (1 < s < 2, p > 0)
