@@ -18,7 +18,7 @@ from .exponent import _Equation, sigma, sigma_enclosure
 from .params import Params, check_digits
 from .precision import to_mpf
 
-__all__ = ["bench_phi", "bench_sigma", "bench_sweep", "best_time"]
+__all__ = ["bench_phi", "bench_sigma", "bench_sim", "bench_sweep", "best_time"]
 
 
 def best_time(fn: Callable[[], object], *, repeat: int = 3, min_time: float = 0.05) -> float:
@@ -283,4 +283,90 @@ def bench_sweep(digits: int = 60, *, quick: bool = False) -> list[dict]:
                     "speedup": cold[1] / cold[workers],
                 }
             )
+    return rows
+
+
+def bench_sim(*, quick: bool = False) -> list[dict]:
+    """Gas collisions per second (ours and plain acceptance-rejection) and sigma error vs time.
+
+    Rows ``gas_collisions``: 2D Maxwell molecules and 2D hard spheres with a developed
+    tail (after 300 mean free times of lottery injection at gamma = 1e-3), N = 1e5
+    (2e4 with ``quick``), one core; ``plain_collisions_per_second`` is plain
+    acceptance-rejection with the global bound on the same state.  Rows
+    ``sigma_error``: the 95% half-width of sigma against wall time for the
+    cascade model (lines) and the gas (duration); ideal is ``t^-1/2``.
+
+    Examples
+    --------
+    >>> rows = bench_sim(quick=True)
+    >>> {r["quantity"] for r in rows} >= {"gas_collisions", "sigma_error"}
+    True
+    """
+    import math as _math
+
+    from .sim.gas import GasState, plain_rejection_rate, run_gas_until
+    from .sim.run import simulate
+    from .sim.scene import load_scene, scene_from_dict
+
+    n = 20000 if quick else 100000
+    rows = []
+    inj = {"kind": "lottery", "rate": 1e-3}
+    for lam, name in ((0.0, "2D Maxwell molecules"), (1.0, "2D hard spheres, developed tail")):
+        state = GasState(n, 2, lam, 0.0, seed=1)
+        run_gas_until(state, (30 if quick else 300) * state.tau0, inj, 1e300)
+        c0, t0 = state.collisions, time.perf_counter()
+        run_gas_until(state, state.t + (5 if quick else 20) * state.tau0, inj, 1e300)
+        ours = (state.collisions - c0) / (time.perf_counter() - t0)
+        trials = 200000 if quick else 2000000
+        t1 = time.perf_counter()
+        accepted, _ = plain_rejection_rate(state, trials)
+        plain = accepted / (time.perf_counter() - t1)
+        rows.append(
+            {
+                "quantity": "gas_collisions",
+                "system": name,
+                "particles": n,
+                "collisions_per_second": ours,
+                "plain_collisions_per_second": plain,
+                "ratio_to_plain": ours / plain if plain > 0 else _math.inf,
+                "acceptance": state.collisions / state.candidates,
+                "plain_acceptance": accepted / trials,
+                "seconds": 0.0,
+                "digits": 0,
+            }
+        )
+    base = load_scene("cascade-2d-hard-spheres").as_dict()
+    for lines in (2000, 8000) if quick else (5000, 20000, 80000, 320000):
+        data = {**base, "scene": {**base["scene"], "lines": lines, "batches": 20}}
+        res = simulate(scene_from_dict(data))
+        half = (res["sigma_ci_stat"][1] - res["sigma_ci_stat"][0]) / 2
+        rows.append(
+            {
+                "quantity": "sigma_error",
+                "model": "cascade",
+                "work": lines,
+                "seconds": res["wall_seconds"],
+                "half_width": half,
+                "error": abs(res["sigma_estimate"] - res["sigma_theory"]),
+                "digits": 0,
+            }
+        )
+    gbase = load_scene("driven-2d-maxwell-quick").as_dict()
+    for duration in (100.0, 200.0) if quick else (200.0, 400.0, 800.0, 1600.0):
+        data = {**gbase, "scene": {**gbase["scene"], "duration": duration}}
+        res = simulate(scene_from_dict(data))
+        if "sigma_ci_stat" not in res:
+            continue
+        half = (res["sigma_ci_stat"][1] - res["sigma_ci_stat"][0]) / 2
+        rows.append(
+            {
+                "quantity": "sigma_error",
+                "model": "gas",
+                "work": duration,
+                "seconds": res["wall_seconds"],
+                "half_width": half,
+                "error": abs(res["sigma_estimate"] - res["sigma_theory"]),
+                "digits": 0,
+            }
+        )
     return rows

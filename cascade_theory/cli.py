@@ -90,6 +90,17 @@ def _build_parser() -> argparse.ArgumentParser:
     p_explore.add_argument("--r", default="0.5", help="initial r (0 to 0.999)")
     p_explore.add_argument("--save", default=None, help="render headless to this file")
 
+    p_sim = sub.add_parser("simulate", help="run a scene (a TOML file or a built-in name)")
+    p_sim.add_argument("scene", help="path or built-in name (see: cascade-theory scenes)")
+    p_sim.add_argument("--json", action="store_true", help="print JSON")
+    p_sim.add_argument("--out", default=None, help="folder for result.json, histogram.csv, figure")
+
+    sub.add_parser("scenes", help="list the built-in scenes")
+
+    p_val = sub.add_parser("validate", help="run the validation scenes, write docs/validation.md")
+    p_val.add_argument("--quick", action="store_true", help="the reduced scenes only")
+    p_val.add_argument("--out", default="docs", help="folder for validation.md (default docs)")
+
     p_prove = sub.add_parser("prove", help="the symbolic suite: proofs and certified signs")
     p_prove.add_argument("--json", action="store_true", help="print JSON")
 
@@ -338,6 +349,92 @@ def _cmd_explore(args: argparse.Namespace) -> int:
     return 0
 
 
+def _json_default(x):
+    import numpy as np
+
+    if isinstance(x, np.generic):
+        return x.item()
+    raise TypeError(f"not JSON serialisable: {type(x).__name__}")
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from .sim.run import simulate
+    from .sim.scene import load_scene
+
+    scene = load_scene(args.scene)  # validated before anything runs
+    bar, update = _progress_bar(f"simulating {scene.name}")
+    with bar:
+        result = simulate(scene, progress=update)
+    if args.out:
+        from .sim.report import write_result
+
+        write_result(result, args.out)
+    if args.json:
+        print(json.dumps(result, default=_json_default))
+    else:
+        print(_summary(result))
+    if result.get("partial"):
+        print("cascade-theory: interrupted; the results above are partial", file=sys.stderr)
+        return 130
+    return 0
+
+
+def _summary(result: dict) -> str:
+    lines = [f"scene {result['scene']['scene']['name']} ({result['model']})"]
+    for key in (
+        "collisions",
+        "events",
+        "lines",
+        "acceptance",
+        "collisions_per_second",
+        "wall_seconds",
+        "v0",
+        "V",
+        "energy_ledger_error",
+    ):
+        if key in result:
+            value = result[key]
+            lines.append(
+                f"  {key}: {value:.6g}" if isinstance(value, float) else f"  {key}: {value}"
+            )
+    if "sigma_estimate" in result:
+        lo, hi = result["sigma_ci"]
+        lines.append(
+            f"  sigma = {result['sigma_estimate']:.5f}  95% CI [{lo:.5f}, {hi:.5f}]  theory "
+            f"{result['sigma_theory']:.5f}  (fit window {result['fit_window'][0]:.3g} .. "
+            f"{result['fit_window'][1]:.3g}, {result['batches']} batches)"
+        )
+    if "fit_error" in result:
+        lines.append(f"  tail exponent: {result['fit_error']}")
+    if "lorentzian" in result:
+        lz = result["lorentzian"]
+        lines.append(
+            f"  Lorentzian: v0 = {lz['v0']:.4g}, KS = {lz['ks']:.4g} "
+            f"(5% critical {lz['ks_critical_5pct']:.4g})"
+        )
+    return "\n".join(lines)
+
+
+def _cmd_scenes(args: argparse.Namespace) -> int:
+    from .sim.scene import builtin_scenes, load_scene
+
+    for name, _ in sorted(builtin_scenes().items()):
+        s = load_scene(name)
+        inj = s.injection["kind"] if s.injection else "no injection"
+        print(f"{name:34s} {s.model:8s} d={s.d} lam={s.lam:g} r={s.r:g}  {inj}")
+    return 0
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from .sim.report import validate
+
+    bar, update = _progress_bar("validation scenes")
+    with bar:
+        path = validate(args.out, quick=args.quick, progress=update)
+    print(path)
+    return 0
+
+
 def _cmd_prove(args: argparse.Namespace) -> int:
     from .symbolic import prove_all
 
@@ -379,12 +476,12 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     import os
     import platform
 
-    from .bench import bench_phi, bench_sigma, bench_sweep
+    from .bench import bench_phi, bench_sigma, bench_sim, bench_sweep
 
-    topics = args.topics or ["sigma", "phi", "sweep"]
-    unknown = [t for t in topics if t not in ("sigma", "phi", "sweep")]
+    topics = args.topics or ["sigma", "phi", "sweep", "sim"]
+    unknown = [t for t in topics if t not in ("sigma", "phi", "sweep", "sim")]
     if unknown:
-        raise ParameterError("topic", unknown[0], "one of: sigma, phi, sweep")
+        raise ParameterError("topic", unknown[0], "one of: sigma, phi, sweep, sim")
     explicit = tuple(_int_arg("digits", x) for x in args.digits.split(",")) if args.digits else None
     rows = []
 
@@ -399,6 +496,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         rows += bench_phi(digits_for((15, 50, 200, 1000, 2000)), ks, quick=args.quick)
     if "sweep" in topics:
         rows += bench_sweep(60, quick=args.quick)
+    if "sim" in topics:
+        rows += bench_sim(quick=args.quick)
     machine = {
         "python": platform.python_version(),
         "machine": platform.machine(),
@@ -445,7 +544,22 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                 r["mode"], str(r["workers"]), f"{r['seconds']:.3g}", f"{r['speedup']:.2f}"
             )
         console.print(table)
-    phi_rows = [r for r in rows if r["quantity"] not in ("sigma", "sweep")]
+    for r in rows:
+        if r["quantity"] == "gas_collisions":
+            console.print(
+                f"{r['system']}: {r['collisions_per_second']:.3g} collisions/s "
+                f"(acceptance {r['acceptance']:.2f}); plain acceptance-rejection "
+                f"{r['plain_collisions_per_second']:.3g}/s (acceptance "
+                f"{r['plain_acceptance']:.3g}); ratio {r['ratio_to_plain']:.1f}"
+            )
+        elif r["quantity"] == "sigma_error":
+            console.print(
+                f"sigma error, {r['model']}: work {r['work']:g}, {r['seconds']:.2f} s, "
+                f"95% half-width {r['half_width']:.3g}, |error| {r['error']:.3g}"
+            )
+    phi_rows = [
+        r for r in rows if r["quantity"] in ("phi", "one_minus_phi", "a_n", "one_minus_phi_vs_x")
+    ]
     if phi_rows:
         table = Table(title="phi, 1 - phi and a_n: time against digits and x")
         for col in ("quantity", "x / n", "lam", "digits", "seconds", "working dps", "depth"):
@@ -481,6 +595,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             "prove": _cmd_prove,
             "phi": _cmd_phi,
             "table": _cmd_table,
+            "simulate": _cmd_simulate,
+            "scenes": _cmd_scenes,
+            "validate": _cmd_validate,
             "tables": _cmd_tables,
             "plot": _cmd_plot,
             "explore": _cmd_explore,

@@ -1,0 +1,114 @@
+"""The linear tail process (Eqs. (lbe), (cp)) as a weighted branching walk.
+
+An energetic particle of speed ``v`` undergoes cascade events at rate
+``v^lam mu^(lam/2)`` with ``mu`` from the angular measure of Eq. (g); each event
+replaces it by two particles of speeds ``alpha v`` and ``beta v`` (Eq. (sp)).
+Given an event, ``mu`` has the density ``mu^(lam/2) w(mu)``, a
+Beta((lam+1)/2, (d-1)/2) distribution, and the total rate is ``m v^lam`` with
+``m = <mu^(lam/2)>``.
+
+Rather than a doubling population, one line is followed per source particle:
+at each event it continues as the alpha child with probability
+``pi = alpha^s0/(alpha^s0 + beta^s0)`` (else the beta child) and its weight is
+divided by the probability of the choice, so the expected weighted occupation
+equals the occupation of the full branching process whatever ``s0`` is.  The
+choice ``s0 = 3/2`` (the middle of the proved range ``1 < s < 2`` of
+``sigma - d - lam``) keeps the weights' spread small without using the answer.
+Each state contributes ``weight x`` its expected dwell time ``1/(m v^lam)``
+to the speed histogram (the conditional expectation of the exponential dwell,
+which removes that source of noise).  Lines start at the source speed ``V``
+and stop below ``v_min V``; since every move goes down, the sink disturbs
+nothing above it.  Batches of lines are independent, so the batch means of
+:mod:`~cascade_theory.sim.observe` give an honest interval.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from .observe import batch_tail_exponent, log_edges
+from .scene import Scene
+
+__all__ = ["S0", "run_cascade"]
+
+S0 = 1.5
+
+
+def _mean_mu_power(lam: float, d: float) -> float:
+    if d == 1:
+        return 1.0
+    from scipy.special import betaln
+
+    return math.exp(betaln((lam + 1) / 2, (d - 1) / 2) - betaln(0.5, (d - 1) / 2))
+
+
+def _batch(rng, n: int, d: float, lam: float, p: float, V: float, v_min: float, edges, m):
+    counts = np.zeros(len(edges) - 1)
+    v = np.full(n, V)
+    w = np.ones(n)
+    events = 0
+    for _ in range(100000):
+        if v.size == 0:
+            break
+        idx = np.searchsorted(edges, v, side="right") - 1
+        np.add.at(counts, np.clip(idx, 0, len(counts) - 1), w / (m * v**lam))  # dwell
+        mu = np.ones(v.size) if d == 1 else rng.beta((lam + 1) / 2, (d - 1) / 2, v.size)
+        a = (1 - p) * np.sqrt(mu)  # Eq. (sp)
+        b = np.sqrt(1 - (1 - p * p) * mu)
+        ta, tb = a**S0, b**S0
+        pa = ta / (ta + tb)
+        take_a = rng.random(v.size) < pa
+        v = np.where(take_a, a, b) * v  # Eq. (cp)
+        w = w / np.where(take_a, pa, 1 - pa)
+        events += v.size
+        alive = v >= v_min
+        v, w = v[alive], w[alive]
+    else:  # pragma: no cover
+        raise RuntimeError("cascade lines did not reach the sink")
+    return counts, events
+
+
+def run_cascade(scene: Scene, progress: Callable[[int, int], None] | None = None) -> dict:
+    """Run a ``cascade`` scene; returns the measured quantities (see ``simulate``).
+
+    Examples
+    --------
+    >>> from cascade_theory.sim.scene import scene_from_dict
+    >>> s = scene_from_dict({"scene": {"model": "cascade", "d": 3, "lam": 1, "lines": 4000,
+    ...                      "batches": 4, "v_min": 1e-4}, "observe": {"tail_exponent": True}})
+    >>> res = run_cascade(s)
+    >>> 5.1 < res["sigma_estimate"] < 5.4
+    True
+    """
+    start = time.perf_counter()
+    d, lam, p = scene.d, scene.lam, (1 - scene.r) / 2
+    V, v_min = scene.source, scene.v_min * scene.source
+    edges = log_edges(v_min, V, per_decade=10)
+    m = _mean_mu_power(lam, d)
+    rng = np.random.default_rng(scene.seed)
+    per = max(1, scene.lines // scene.batches)
+    batch_counts = []
+    events = 0
+    interrupted = False
+    try:
+        for k in range(scene.batches):
+            counts, ev = _batch(rng, per, d, lam, p, V, v_min, edges, m)
+            batch_counts.append(counts)
+            events += ev
+            if progress:
+                progress(k + 1, scene.batches)
+    except KeyboardInterrupt:
+        interrupted = True
+    out: dict = {"events": events, "lines": per * len(batch_counts), "partial": interrupted}
+    counts = np.array(batch_counts) if batch_counts else np.zeros((0, len(edges) - 1))
+    out["histogram"] = {"edges": edges.tolist(), "counts": counts.sum(axis=0).tolist()}
+    if scene.observe.get("tail_exponent") and len(batch_counts) >= 2:
+        window = (10 * v_min, 1e-2 * V)
+        out.update(batch_tail_exponent(counts, edges, d, window))
+        out["fit_rule"] = "cascade: [10 v_min V, 1e-2 V]"
+    out["wall_seconds"] = time.perf_counter() - start
+    return out

@@ -1,0 +1,213 @@
+"""Observables of the simulations: f(v), the tail exponent, v0, V and the Lorentzian.
+
+f(v) comes in logarithmic bins; the tail exponent with an honest confidence
+interval; v0 and V; the 1D Lorentzian of Sec. III.
+
+Tail exponent
+-------------
+The speeds (or, for the cascade, the weighted dwell times of the lines) are
+binned in logarithmic bins.  Within a fit window ``[v_lo, v_hi]`` the speed
+density ``n(v) = S_d v^(d-1) f(v) ~ v^(d-1-sigma)`` is fitted by binned maximum
+likelihood of a truncated power law (no logarithm of noisy counts, empty bins
+allowed), separately in each of ``B`` independent batches (independent lines
+for the cascade, consecutive time blocks for the gas).  The estimate is the
+batch mean and the statistical 95% interval is ``mean +- t_(0.975, B-1) s /
+sqrt(B)`` (``tests/test_observe.py`` checks its coverage on synthetic power
+laws); the reported ``sigma_ci`` adds the window systematic (the shift of the
+estimate when the fit is restricted to either half of the window), since a
+finite range between v0 and V bends the distribution.
+
+Window rule (gas): ``v_lo = 4 v0`` with ``v0`` the median speed, and
+``v_hi = V / 4`` with ``V`` the injection scale (``sqrt(2 <E_award>)`` for
+lottery injection, the thermal speed ``sqrt(d T)`` for Maxwellian injection).
+Cascade: ``v_lo = 10 v_min V`` (the sink does not disturb anything above it, all
+moves go down) and ``v_hi = 10^-2 V`` (away from the source transient).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = [
+    "batch_tail_exponent",
+    "density",
+    "log_edges",
+    "log_histogram",
+    "lorentzian_fit",
+    "power_law_mle",
+]
+
+
+def log_edges(v_lo: float, v_hi: float, per_decade: int = 10) -> np.ndarray:
+    """Logarithmic bin edges covering ``[v_lo, v_hi]``.
+
+    Examples
+    --------
+    >>> log_edges(1, 100, 2)
+    array([  1.        ,   3.16227766,  10.        ,  31.6227766 , 100.        ])
+    """
+    n = max(1, round(per_decade * math.log10(v_hi / v_lo)))
+    return np.logspace(math.log10(v_lo), math.log10(v_hi), n + 1)
+
+
+def density(counts: np.ndarray, edges: np.ndarray, d: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(v, f(v))`` from speed-bin counts: ``f = counts / (width S_d v^(d-1))``, normalised.
+
+    Examples
+    --------
+    >>> v, f = density(np.array([1.0, 1.0]), np.array([1.0, 2.0, 3.0]), 1)
+    >>> float(np.sum(f * 2 * np.diff([1.0, 2.0, 3.0])))  # S_1 = 2
+    1.0
+    """
+    centers = np.sqrt(edges[:-1] * edges[1:])
+    s_d = 2 * math.pi ** (d / 2) / math.gamma(d / 2)
+    total = counts.sum()
+    f = counts / (np.diff(edges) * s_d * centers ** (d - 1) * (total if total else 1))
+    return centers, f
+
+
+def _bin_probabilities(k: float, edges: np.ndarray) -> np.ndarray:
+    """Probabilities of the bins for a density v^-k on [edges[0], edges[-1]]."""
+    logs = np.log(edges)
+    if abs(k - 1) < 1e-12:
+        mass = np.diff(logs)
+    else:
+        a = 1 - k  # int v^-k dv = v^(1-k)/(1-k); scaled by edges[0] for stability
+        mass = np.diff(np.exp(a * (logs - logs[0]))) / a
+    return mass / mass.sum()
+
+
+def power_law_mle(counts: np.ndarray, edges: np.ndarray) -> float:
+    """Exponent ``k`` of a truncated power law ``v^-k`` fitted to binned counts (MLE).
+
+    Examples
+    --------
+    >>> edges = np.logspace(0, 2, 21)
+    >>> p = _bin_probabilities(2.5, edges)
+    >>> round(power_law_mle(1e6 * p, edges), 6)
+    2.5
+    """
+    from scipy.optimize import minimize_scalar
+
+    counts = np.asarray(counts, dtype=float)
+
+    def nll(k):
+        p = _bin_probabilities(k, edges)
+        return -float(np.sum(counts * np.log(np.maximum(p, 1e-300))))
+
+    res = minimize_scalar(
+        nll, bounds=(-10, 30), method="bounded", options={"xatol": 1e-10, "maxiter": 500}
+    )
+    return float(res.x)
+
+
+def _window_sigma(batch_counts, edges, d, window):
+    lo, hi = window
+    use = (edges[:-1] >= lo * (1 - 1e-12)) & (edges[1:] <= hi * (1 + 1e-12))
+    idx = np.nonzero(use)[0]
+    if len(idx) < 3:
+        raise ValueError(f"fit window [{lo:.4g}, {hi:.4g}] holds fewer than 3 bins")
+    sub_edges = edges[idx[0] : idx[-1] + 2]
+    estimates = np.array(
+        [power_law_mle(c[idx[0] : idx[-1] + 1], sub_edges) + d - 1 for c in batch_counts]
+    )
+    return estimates, sub_edges
+
+
+def batch_tail_exponent(
+    batch_counts: np.ndarray,
+    edges: np.ndarray,
+    d: float,
+    window: tuple[float, float],
+    *,
+    systematic: bool = True,
+) -> dict:
+    """Tail exponent sigma from per-batch speed histograms, with a t-interval over batches.
+
+    ``batch_counts`` has shape ``(B, len(edges) - 1)``; only bins wholly inside
+    ``window`` are used.  ``sigma = k + d - 1`` for the speed-density exponent ``k``.
+
+    With ``systematic`` the fit is repeated on each half of the window (in
+    ``ln v``); the larger shift of the estimate is the window systematic, added
+    to the statistical half-width in ``sigma_ci`` (``sigma_ci_stat`` is the
+    statistical interval alone).  A pure power law gives the same exponent on
+    both halves; the finite range between v0 and V bends the distribution, and
+    the systematic term says by how much.
+
+    Examples
+    --------
+    >>> edges = np.logspace(0, 2, 21)
+    >>> p = _bin_probabilities(2.5, edges)  # sigma = 2.5 + 2 - 1 in d = 2
+    >>> res = batch_tail_exponent(np.array([1e6 * p] * 4), edges, 2, (1, 100))
+    >>> round(res["sigma_estimate"], 6), res["batches"]
+    (3.5, 4)
+    """
+    from scipy.stats import t as student_t
+
+    estimates, sub_edges = _window_sigma(batch_counts, edges, d, window)
+    B = len(estimates)
+    mean = float(estimates.mean())
+    sem = float(estimates.std(ddof=1) / math.sqrt(B))
+    half = float(student_t.ppf(0.975, B - 1)) * sem
+    syst = 0.0
+    if systematic:  # curvature: fits on the two halves of the window (in ln v)
+        lo, hi = float(sub_edges[0]), float(sub_edges[-1])
+        mid = math.sqrt(lo * hi)
+        for w in ((lo, mid), (mid, hi)):
+            try:
+                est, _ = _window_sigma(batch_counts, edges, d, w)
+            except ValueError:
+                continue
+            syst = max(syst, abs(float(est.mean()) - mean))
+    return {
+        "sigma_estimate": mean,
+        "sigma_ci": [mean - half - syst, mean + half + syst],
+        "sigma_ci_stat": [mean - half, mean + half],
+        "sigma_sem": sem,
+        "sigma_window_systematic": syst,
+        "batches": B,
+        "fit_window": [float(sub_edges[0]), float(sub_edges[-1])],
+        "per_batch": [float(x) for x in estimates],
+    }
+
+
+def lorentzian_fit(velocities: np.ndarray) -> dict:
+    """Fit ``f(v) = 1/(pi v0 (1 + (v/v0)^2))`` (Sec. III): ``v0`` = median of ``|v|``.
+
+    For a Lorentzian the median of ``|v|`` is exactly ``v0``; the result also
+    reports the largest deviation of the empirical distribution function from
+    the Lorentzian one (Kolmogorov-Smirnov distance) and its 5% critical value.
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(1)
+    >>> fit = lorentzian_fit(0.1 * rng.standard_cauchy(100000))
+    >>> abs(fit["v0"] - 0.1) < 0.002 and fit["ks"] < fit["ks_critical_5pct"]
+    True
+    """
+    v = np.sort(np.asarray(velocities, dtype=float) - np.median(velocities))
+    v0 = float(np.median(np.abs(v)))
+    cdf = 0.5 + np.arctan(v / v0) / math.pi
+    n = len(v)
+    emp_hi = np.arange(1, n + 1) / n
+    emp_lo = np.arange(0, n) / n
+    ks = float(max(np.max(emp_hi - cdf), np.max(cdf - emp_lo)))
+    return {"v0": v0, "ks": ks, "ks_critical_5pct": 1.358 / math.sqrt(n), "n": n}
+
+
+def log_histogram(speeds: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """Counts of ``speeds`` in logarithmic ``edges`` (equal steps in log10), fast.
+
+    Examples
+    --------
+    >>> log_histogram(np.array([1.5, 15.0, 0.0]), log_edges(1, 100, 1)).tolist()
+    [1, 1]
+    """
+    lo, step = math.log10(edges[0]), math.log10(edges[1] / edges[0])
+    with np.errstate(divide="ignore"):
+        idx = np.floor((np.log10(speeds) - lo) / step)
+    n = len(edges) - 1
+    keep = (idx >= 0) & (idx < n)
+    return np.bincount(idx[keep].astype(np.int64), minlength=n)[:n]

@@ -1,0 +1,226 @@
+"""Simulation results on disk (``--out``) and the validation report (``validate``)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["VALIDATION_SCENES", "plot_distribution", "validate", "write_result"]
+
+VALIDATION_SCENES = [
+    "cascade-2d-maxwell",
+    "cascade-2d-hard-spheres",
+    "cascade-3d-maxwell",
+    "cascade-3d-hard-spheres",
+    "cascade-2d-maxwell-r05",
+    "cascade-2d-hard-spheres-r05",
+    "cascade-3d-maxwell-r05",
+    "cascade-3d-hard-spheres-r05",
+    "driven-1d-maxwell",
+    "driven-1d-hard-spheres",
+    "driven-2d-maxwell",
+    "driven-2d-hard-spheres",
+    "driven-3d-hard-spheres",
+]
+QUICK_SCENES = ["cascade-3d-hard-spheres-quick", "driven-2d-maxwell-quick"]
+SCALING_SCENES = ["scaling-gamma-1d-maxwell", "scaling-gamma-2d-hard-spheres"]
+
+
+def plot_scaling(result: dict, path: str | Path) -> Path:
+    """V and v0 against gamma with the fitted and the Sec. VI exponents."""
+    from ..plots import _pyplot, _save
+
+    plt = _pyplot()
+    rows = result["scan"]
+    g = np.array([r["rate"] for r in rows])
+    fig, ax = plt.subplots(figsize=(5.2, 4))
+    for q, color in (("V", "C3"), ("v0", "C0")):
+        y = np.array([r[q] for r in rows])
+        ax.loglog(g, y, "o", color=color, label=f"{q} (fit slope {result['exponent_fit'][q]:.3f})")
+        th = result["exponent_theory"][q]
+        ax.loglog(g, y[0] * (g / g[0]) ** th, "--", color=color, label=f"theory slope {th:.3f}")
+    ax.set_xlabel("injection rate gamma")
+    ax.set_ylabel("velocity scale")
+    ax.set_title(result["scene"]["scene"]["name"], fontsize=10)
+    ax.legend(frameon=False, fontsize=8)
+    return _save(fig, Path(path))
+
+
+def _default(x):
+    if isinstance(x, np.generic):
+        return x.item()
+    raise TypeError(type(x).__name__)
+
+
+def plot_distribution(result: dict, path: str | Path) -> Path:
+    """f(v) of a result in log-log with the theory slope ``v^-sigma`` through the fit window."""
+    from ..plots import _pyplot, _save
+    from .observe import density
+
+    plt = _pyplot()
+    hist = result["histogram"]
+    edges, counts = np.array(hist["edges"]), np.array(hist["counts"])
+    d = result["scene"]["scene"]["d"]
+    v, f = density(counts, edges, d)
+    keep = counts > 0
+    fig, ax = plt.subplots(figsize=(5.2, 4))
+    ax.loglog(v[keep], f[keep], "o", ms=3, color="k", label="simulation")
+    if "sigma_theory" in result and "fit_window" in result:
+        lo, hi = result["fit_window"]
+        mid = math.sqrt(lo * hi)
+        k = np.argmin(np.abs(np.log(v[keep] / mid)))
+        xs = np.array([lo, hi])
+        ax.loglog(
+            xs,
+            f[keep][k] * (xs / v[keep][k]) ** (-result["sigma_theory"]),
+            "-",
+            color="C3",
+            label=f"theory slope -{result['sigma_theory']:.4f}",
+        )
+        ax.axvspan(lo, hi, color="C0", alpha=0.08, lw=0)
+    if "lorentzian" in result:
+        v0 = result["lorentzian"]["v0"]
+        # f(v) per unit v of |v| in 1D: the density of |v| is 2/(pi v0 (1 + (v/v0)^2)), over S_1 = 2
+        ax.loglog(
+            v,
+            1 / (math.pi * v0 * (1 + (v / v0) ** 2)),
+            "--",
+            color="C2",
+            label=f"Lorentzian, v0 = {v0:.3g}",
+        )
+    ax.set_xlabel("v")
+    ax.set_ylabel("f(v)")
+    ax.set_title(result["scene"]["scene"]["name"], fontsize=10)
+    ax.legend(frameon=False, fontsize=8)
+    return _save(fig, Path(path))
+
+
+def write_result(result: dict, out_dir: str | Path) -> list[Path]:
+    """``result.json``, ``histogram.csv`` and ``distribution.png`` in ``out_dir``."""
+    from ..tables import write_atomic
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = [write_atomic(out / "result.json", json.dumps(result, indent=1, default=_default))]
+    if "histogram" in result:
+        edges, counts = result["histogram"]["edges"], result["histogram"]["counts"]
+        rows = ["v_low,v_high,count"] + [
+            f"{a!r},{b!r},{c!r}" for a, b, c in zip(edges[:-1], edges[1:], counts, strict=True)
+        ]
+        paths.append(write_atomic(out / "histogram.csv", "\n".join(rows) + "\n"))
+        paths.append(plot_distribution(result, out / "distribution.png"))
+    return paths
+
+
+def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None) -> Path:
+    """Run the validation scenes and write ``validation.md`` with figures into ``out_dir``."""
+    from ..tables import write_atomic
+    from .run import simulate
+
+    out = Path(out_dir)
+    figures = out / "figures" / "validation"
+    figures.mkdir(parents=True, exist_ok=True)
+    names = QUICK_SCENES if quick else VALIDATION_SCENES
+    rows = []
+    for k, name in enumerate(names):
+        result = simulate(name)
+        rows.append(result)
+        if "histogram" in result:
+            plot_distribution(result, figures / f"{name}.png")
+        if progress:
+            progress(k + 1, len(names))
+    lines = [
+        "# Validation: the reference simulations against the theory",
+        "",
+        "Generated by `cascade-theory validate`"
+        + (" --quick" if quick else "")
+        + ". Intervals are 95%: batch means (independent line batches for the cascade, "
+        "time blocks for the gas) plus the fit-window systematic (see "
+        "`cascade_theory/sim/observe.py`).",
+        "",
+        "| scene | model | d | lam | r | sigma (sim) | 95% interval | theory | rel. error | "
+        "covers | work | wall (s) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for res in rows:
+        sc = res["scene"]["scene"]
+        if "sigma_estimate" in res:
+            lo, hi = res["sigma_ci"]
+            th = res["sigma_theory"]
+            rel = abs(res["sigma_estimate"] / th - 1)
+            covers = "yes" if lo <= th <= hi else "**no**"
+            est = f"{res['sigma_estimate']:.4f}"
+            interval = f"[{lo:.4f}, {hi:.4f}]"
+            rel_s = f"{100 * rel:.2f}%"
+        else:
+            est = interval = rel_s = covers = res.get("fit_error", "-")
+            th = res.get("sigma_theory", float("nan"))
+        work = (
+            f"{res['collisions']:.3g} collisions"
+            if "collisions" in res
+            else f"{res['events']:.3g} events"
+        )
+        lines.append(
+            f"| {sc['name']} | {res['model']} | {sc['d']} | {sc['lam']:g} | {sc['r']:g} | {est} "
+            f"| {interval} | {th:.4f} | {rel_s} | {covers} | {work} | {res['wall_seconds']:.1f} |"
+        )
+    if not quick:
+        lines += [
+            "",
+            "## V and v0 against the injection rate (Sec. VI)",
+            "",
+            "| scene | exponent of V: fit | theory | exponent of v0: fit | theory |",
+            "|---|---|---|---|---|",
+        ]
+        for name in SCALING_SCENES:
+            res = simulate(name)
+            fit, th = res["exponent_fit"], res["exponent_theory"]
+            lines.append(
+                f"| {name} | {fit['V']:.3f} | {th['V']:.3f} | {fit['v0']:.3f} | {th['v0']:.3f} |"
+            )
+            plot_scaling(res, figures / f"{name}.png")
+            rows_txt = ", ".join(
+                f"gamma = {r['rate']:g}: V = {r['V']:.3g}, v0 = {r['v0']:.3g}" for r in res["scan"]
+            )
+            lines.append("")
+            lines.append(f"{name}: {rows_txt} (wall {res['wall_seconds']:.0f} s).")
+            lines.append("")
+            lines.append(f"![{name}](figures/validation/{name}.png)")
+            lines.append("")
+    lines += ["", "## Details", ""]
+    for res in rows:
+        sc = res["scene"]["scene"]
+        lines.append(f"### {sc['name']}")
+        lines.append("")
+        facts = []
+        for key in (
+            "v0",
+            "V",
+            "acceptance",
+            "collisions_per_second",
+            "energy_ledger_error",
+            "sigma_window_systematic",
+            "fit_window",
+        ):
+            if key in res:
+                value = res[key]
+                facts.append(
+                    f"{key} = {value:.4g}" if isinstance(value, float) else f"{key} = {value}"
+                )
+        if "lorentzian" in res:
+            lz = res["lorentzian"]
+            facts.append(
+                f"Lorentzian v0 = {lz['v0']:.4g}, Kolmogorov-Smirnov distance "
+                f"{lz['ks']:.4f} (5% critical value {lz['ks_critical_5pct']:.4f})"
+            )
+        lines.append("; ".join(facts) + ".")
+        lines.append("")
+        if "histogram" in res:
+            lines.append(f"![{sc['name']}](figures/validation/{sc['name']}.png)")
+            lines.append("")
+    return write_atomic(
+        out / ("validation-quick.md" if quick else "validation.md"), "\n".join(lines) + "\n"
+    )

@@ -1,0 +1,163 @@
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from cascade_theory.sim.gas import GasState, plain_rejection_rate, run_gas_until
+from cascade_theory.sim.run import simulate, simulate_ensemble
+from cascade_theory.sim.scene import scene_from_dict
+
+
+def gas_scene(**kw):
+    base = {
+        "scene": {"model": "gas", "d": 2, "lam": 1.0, "particles": 2000, "duration": 20.0},
+        "observe": {"energy": True},
+    }
+    for key, value in kw.items():
+        base.setdefault(key, {}).update(value) if isinstance(value, dict) else None
+    return scene_from_dict(base)
+
+
+@pytest.mark.parametrize(("d", "lam"), [(1, 0.0), (2, 1.0), (3, 0.5)])
+def test_energy_ledger_and_momentum(d, lam):
+    s = GasState(3000, d, lam, 0.2, seed=4)
+    p0 = s.u.sum(axis=0).copy()
+    run_gas_until(s, 30 * s.tau0, None, 0.0)  # free cooling: momentum exactly conserved
+    assert s.ledger_error() < 1e-12
+    assert np.max(np.abs(s.u.sum(axis=0) - p0)) < 1e-10
+    assert s.kinetic_energy() < s.initial_energy  # it cooled
+    run_gas_until(s, 60 * s.tau0, {"kind": "lottery", "rate": 0.01}, 1e30)
+    assert s.ledger_error() < 1e-11  # kinetic + dissipated - injected = initial
+    assert np.max(np.abs(s.u.sum(axis=0) - p0)) < 1e-10  # the pair kick keeps momentum
+
+
+def test_maxwellian_injection_and_switch_off():
+    res = simulate(
+        scene_from_dict(
+            {
+                "scene": {"model": "gas", "d": 1, "lam": 1.0, "particles": 2000, "duration": 40.0},
+                "effects": {
+                    "injection": {"kind": "maxwellian", "rate": 0.01, "temperature": 100.0},
+                    "switch_off": {"at": 20.0},
+                },
+                "observe": {"energy": True, "snapshots": [20.0, 40.0]},
+            }
+        )
+    )
+    series = np.array(res["energy_series"])
+    injected = series[:, 3]
+    assert injected[-1] > 0 and np.all(np.diff(injected[series[:, 0] > 20.0001]) == 0)
+    assert [snap["t"] for snap in res["snapshots"]] == [20.0, 40.0]
+    assert res["energy_ledger_error"] < 1e-11
+
+
+def test_same_seed_same_result_bit_for_bit():
+    scene = scene_from_dict(
+        {
+            "scene": {
+                "model": "gas",
+                "d": 2,
+                "lam": 1.0,
+                "particles": 3000,
+                "duration": 10.0,
+                "seed": 7,
+            },
+            "effects": {"injection": {"kind": "lottery", "rate": 0.01}},
+            "observe": {"distribution": True, "energy": True},
+        }
+    )
+    a, b = simulate(scene), simulate(scene)
+    assert a["histogram"] == b["histogram"] and a["energy_series"] == b["energy_series"]
+    c = simulate(scene.replace(seed=8))
+    assert c["histogram"] != a["histogram"]
+
+
+def test_unasked_observables_cost_nothing():
+    res = simulate(
+        scene_from_dict({"scene": {"model": "gas", "d": 2, "particles": 500, "duration": 2.0}})
+    )
+    for key in ("histogram", "energy_series", "sigma_estimate", "lorentzian", "snapshots"):
+        assert key not in res
+
+
+def test_majorant_beats_plain_rejection_with_a_tail():
+    s = GasState(5000, 2, 1.0, 0.0, seed=2)
+    run_gas_until(s, 200 * s.tau0, {"kind": "lottery", "rate": 0.003}, 1e30)
+    accepted, _ = plain_rejection_rate(s, 100000)
+    ours = s.collisions / s.candidates
+    assert ours > 0.3 and ours > 5 * accepted / 100000
+
+
+def test_cascade_quick_scene_covers_theory():
+    res = simulate("cascade-3d-hard-spheres-quick")
+    lo, hi = res["sigma_ci"]
+    assert lo <= res["sigma_theory"] <= hi  # Eq. (main): 5.23365...
+    assert abs(res["sigma_estimate"] / res["sigma_theory"] - 1) < 0.01
+
+
+def test_ensemble_through_the_executor():
+    rows = simulate_ensemble("cascade-3d-hard-spheres-quick", [1, 2], workers=2)
+    assert len(rows) == 2 and rows[0]["sigma_estimate"] != rows[1]["sigma_estimate"]
+    again = simulate_ensemble("cascade-3d-hard-spheres-quick", [1], workers=1)[0]
+    rows[0].pop("wall_seconds"), again.pop("wall_seconds")
+    assert rows[0] == again  # same seed, same numbers, whichever process ran it
+
+
+def test_cli_simulate_json_and_out(tmp_path):
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "cascade_theory",
+            "simulate",
+            "cascade-3d-hard-spheres-quick",
+            "--json",
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    for key in ("scene", "sigma_estimate", "sigma_ci", "sigma_theory", "events", "wall_seconds"):
+        assert key in data
+    assert (tmp_path / "result.json").exists()
+
+
+def test_cli_scenes_and_refusal():
+    out = subprocess.run(
+        [sys.executable, "-m", "cascade_theory", "scenes"], capture_output=True, text=True
+    )
+    assert out.returncode == 0 and "cascade-2d-maxwell" in out.stdout
+    out = subprocess.run(
+        [sys.executable, "-m", "cascade_theory", "simulate", "nope"], capture_output=True, text=True
+    )
+    assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1
+
+
+def test_validate_quick_writes_report(tmp_path):
+    from cascade_theory.sim.report import validate
+
+    path = validate(tmp_path, quick=True)
+    text = path.read_text()
+    assert "| cascade-3d-hard-spheres-quick | cascade | 3 |" in text
+    assert (tmp_path / "figures" / "validation" / "driven-2d-maxwell-quick.png").exists()
+
+
+def test_scan_scene_fits_exponents():
+    from cascade_theory.sim.run import scaling_exponents
+
+    scene = scene_from_dict(
+        {
+            "scene": {"model": "gas", "d": 1, "lam": 0.0, "particles": 3000, "duration": 200.0},
+            "effects": {"injection": {"kind": "lottery", "rate": 1e-2}},
+            "scan": {"rates": [1e-2, 3e-3]},
+        }
+    )
+    res = simulate(scene)
+    assert len(res["scan"]) == 2 and set(res["exponent_fit"]) == {"V", "v0"}
+    assert res["exponent_theory"] == scaling_exponents(1, 0.0, 2.0)  # Sec. VI: -1/2, +1/2
+    assert res["exponent_fit"]["V"] < 0 < res["exponent_fit"]["v0"]
