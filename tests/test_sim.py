@@ -161,3 +161,26 @@ def test_scan_scene_fits_exponents():
     assert len(res["scan"]) == 2 and set(res["exponent_fit"]) == {"V", "v0"}
     assert res["exponent_theory"] == scaling_exponents(1, 0.0, 2.0)  # Sec. VI: -1/2, +1/2
     assert res["exponent_fit"]["V"] < 0 < res["exponent_fit"]["v0"]
+
+
+@pytest.mark.parametrize("lam", [1.0, 0.5])
+def test_cooling_cascade_collapses_onto_phi(lam):
+    scene = scene_from_dict(
+        {
+            "scene": {
+                "model": "cascade",
+                "d": 1,
+                "lam": lam,
+                "lines": 20000,
+                "v_min": 1e-9,
+                "duration": 1000.0,
+            },
+            "effects": {"switch_off": {"at": 1.0}},
+            "observe": {"cutoff": True, "snapshots": [200.0, 400.0]},
+        }
+    )
+    res = simulate(scene)
+    assert res["collapse_max_deviation"] < 0.05  # issue acceptance
+    # V(t) = (c lam t)^(-1/lam), c = 2^-lam/lam (Sec. VII): exponent -1/lam within 10%
+    assert abs(res["cutoff_decay_exponent"] * lam + 1) < 0.1
+    assert abs(res["cutoff_fit"]["A"] / 2 - 1) < 0.3

@@ -112,3 +112,106 @@ def run_cascade(scene: Scene, progress: Callable[[int, int], None] | None = None
         out["fit_rule"] = "cascade: [10 v_min V, 1e-2 V]"
     out["wall_seconds"] = time.perf_counter() - start
     return out
+
+
+def run_cooling_cascade(scene: Scene, progress: Callable[[int, int], None] | None = None) -> dict:
+    """The freely cooling linear cascade in 1D: the source is switched off at t = 0.
+
+    With the source on forever before ``t = 0``, the density at time ``t`` after
+    switch-off is the stationary occupation restricted to lines older than
+    ``t``; each line's dwell segments ``[A_k, A_(k+1))`` (exponential dwell times
+    of rate ``v^lam``) contribute their overlap with ``[t, oo)``.  The ratio
+    ``n(v, t)/n_s(v)`` should equal ``phi(v/V(t))`` (Eq. (scaling)) with, for
+    ``p = q = 1/2`` and a source far above, ``V(t) = (c lam t)^(-1/lam) = 2 t^(-1/lam)``
+    (Eqs. (Vhaff), (decaysoln) with ``c = 2^-lam/lam``).
+
+    ``V(t)`` is measured from each snapshot as the speed where the ratio
+    crosses 1/2, divided by the ``x`` where ``phi = 1/2``; the collapse
+    deviation is then the largest ``|ratio - phi(v/V)|`` where
+    ``0.05 <= phi <= 0.95``.
+    """
+    from ..asymptotics import x_at_level
+    from ..cutoff import phi
+
+    start = time.perf_counter()
+    if scene.d != 1:
+        raise ValueError("the cooling cascade is one-dimensional (scene.d = 1)")
+    lam, p = scene.lam, (1 - scene.r) / 2
+    V0, v_min = scene.source, scene.v_min * scene.source
+    rng = np.random.default_rng(scene.seed)
+    n = scene.lines
+    times = [float(t) for t in scene.observe["snapshots"]]
+    edges = log_edges(v_min, V0 * 2, per_decade=20)
+    nb = len(edges) - 1
+    stationary = np.zeros(nb)
+    late = np.zeros((len(times), nb))
+    v = np.full(n, V0)
+    w = np.ones(n)
+    age = np.zeros(n)
+    events = 0
+    while v.size:
+        dwell = rng.exponential(1.0, v.size) / v**lam  # rate v^lam (1D: mu = 1)
+        idx = np.clip(np.searchsorted(edges, v, side="right") - 1, 0, nb - 1)
+        np.add.at(stationary, idx, w * dwell)
+        end = age + dwell
+        for j, t in enumerate(times):
+            overlap = np.clip(end - np.maximum(age, t), 0, None)
+            np.add.at(late[j], idx, w * overlap)
+        a, b = 1 - p, p  # Eq. (cp-1d): v -> (q v, p v)
+        pa = a**S0 / (a**S0 + b**S0)
+        take_a = rng.random(v.size) < pa
+        v = np.where(take_a, a, b) * v
+        w = w / np.where(take_a, pa, 1 - pa)
+        age = end
+        events += v.size
+        keep = v >= v_min
+        v, w, age = v[keep], w[keep], age[keep]
+    centers = np.sqrt(edges[:-1] * edges[1:])
+    filled = stationary > 0
+    out: dict = {"events": events, "lines": n, "partial": False, "snapshots": []}
+    x_half = float(x_at_level(0.5, str(lam) if lam != 1 else 1, digits=10)) if p == 0.5 else None
+    measured_V, deviations = [], []
+    for j, t in enumerate(times):
+        ratio = np.where(filled, late[j] / np.where(filled, stationary, 1), np.nan)
+        snap = {"t": t, "v": centers[filled].tolist(), "ratio": ratio[filled].tolist()}
+        vv, rr = centers[filled], ratio[filled]
+        cross = np.nonzero((rr[:-1] >= 0.5) & (rr[1:] < 0.5))[0]
+        if x_half is not None and cross.size:
+            i = cross[0]
+            f = (rr[i] - 0.5) / (rr[i] - rr[i + 1])
+            v_half = math.exp(math.log(vv[i]) + f * math.log(vv[i + 1] / vv[i]))
+            Vt = v_half / x_half
+            theory = [float(phi(float(x), str(lam) if lam != 1 else 1, digits=8)) for x in vv / Vt]
+            theory = np.array(theory)
+            band = (theory >= 0.05) & (theory <= 0.95)
+            dev = float(np.max(np.abs(rr[band] - theory[band]))) if band.any() else float("nan")
+            snap.update({"V": Vt, "phi": theory.tolist(), "max_deviation": dev})
+            measured_V.append(Vt)
+            deviations.append(dev)
+        out["snapshots"].append(snap)
+        if progress:
+            progress(j + 1, len(times))
+    if deviations:
+        out["collapse_max_deviation"] = max(deviations)
+    if len(measured_V) >= 2:
+        slope, intercept = np.polyfit(np.log(times[: len(measured_V)]), np.log(measured_V), 1)
+        out["cutoff_decay_exponent"] = float(slope)
+        out["cutoff_fit"] = {
+            "form": "V = A t^b",
+            "A": float(math.exp(intercept)),
+            "b": float(slope),
+            "A_theory": 2.0 if p == 0.5 else None,  # V = (c lam t)^(-1/lam), c lam = 2^-lam
+            "b_theory": -1 / lam,
+        }
+        # tail: ln(ratio) against (v/V)^lam where the ratio is small, pooled over snapshots
+        xs, ys = [], []
+        for snap, Vt in zip(out["snapshots"], measured_V, strict=False):
+            vv, rr = np.array(snap["v"]), np.array(snap["ratio"])
+            tail = (rr > 1e-8) & (rr < 0.05)
+            xs += list((vv[tail] / Vt) ** lam)
+            ys += list(np.log(rr[tail]))
+        if len(xs) >= 3:
+            out["tail_rate"] = float(-np.polyfit(xs, ys, 1)[0])
+            out["tail_rate_theory"] = 2**lam  # phi ~ a_1 exp(-(2x)^lam)
+    out["wall_seconds"] = time.perf_counter() - start
+    return out

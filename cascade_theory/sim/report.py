@@ -27,6 +27,43 @@ VALIDATION_SCENES = [
 ]
 QUICK_SCENES = ["cascade-3d-hard-spheres-quick", "driven-2d-maxwell-quick"]
 SCALING_SCENES = ["scaling-gamma-1d-maxwell", "scaling-gamma-2d-hard-spheres"]
+COOLING_SCENES = ["cooling-cascade-hard-spheres", "cooling-cascade-lam-half"]
+
+
+def plot_collapse(result: dict, path: str | Path) -> Path:
+    """n(v, t)/n_s(v) against v/V(t) for each snapshot, with the exact phi (Eq. (phig-sol))."""
+    from ..cutoff import phi
+    from ..plots import _pyplot, _save
+
+    plt = _pyplot()
+    lam = result["scene"]["scene"]["lam"]
+    fig, ax = plt.subplots(figsize=(5.2, 4))
+    for snap, marker in zip(result["snapshots"], "osd^v", strict=False):
+        if "V" not in snap:
+            continue
+        x = np.array(snap["v"]) / snap["V"]
+        keep = (x > 1e-2) & (x < 20)
+        ax.semilogx(
+            x[keep],
+            np.array(snap["ratio"])[keep],
+            marker,
+            ms=4,
+            mfc="none",
+            label=f"t = {snap['t']:g}",
+        )
+    xs = np.logspace(-2, np.log10(20), 200)
+    ax.semilogx(
+        xs,
+        [float(phi(float(x), str(lam) if lam != 1 else 1, digits=8)) for x in xs],
+        "-",
+        color="k",
+        label="phi(x), exact",
+    )
+    ax.set_xlabel("x = v / V(t)")
+    ax.set_ylabel("f(v, t) / f_s(v)")
+    ax.set_title(result["scene"]["scene"]["name"], fontsize=10)
+    ax.legend(frameon=False, fontsize=8)
+    return _save(fig, Path(path))
 
 
 def plot_scaling(result: dict, path: str | Path) -> Path:
@@ -190,6 +227,36 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
             lines.append("")
             lines.append(f"![{name}](figures/validation/{name}.png)")
             lines.append("")
+    if not quick:
+        lines += [
+            "",
+            "## Freely cooling cascade: the collapse onto phi (Sec. VII)",
+            "",
+            "| scene | lam | collapse max deviation (0.05 <= phi <= 0.95) | V(t) = A t^b: "
+            "b (theory) | A (theory) | tail rate (theory) |",
+            "|---|---|---|---|---|---|",
+        ]
+        for name in COOLING_SCENES:
+            res = simulate(name)
+            fit = res["cutoff_fit"]
+            lines.append(
+                f"| {name} | {res['scene']['scene']['lam']:g} | "
+                f"{res['collapse_max_deviation']:.4f} | {fit['b']:.4f} ({fit['b_theory']:g}) | "
+                f"{fit['A']:.3f} ({fit['A_theory']:g}) | "
+                f"{res.get('tail_rate', float('nan')):.3f} ({res.get('tail_rate_theory', 0):.3f}) |"
+            )
+            plot_collapse(res, figures / f"{name}.png")
+        lines.append("")
+        for name in COOLING_SCENES:
+            lines.append(f"![{name}](figures/validation/{name}.png)")
+            lines.append("")
+        lines.append(
+            "V(t) is measured from each snapshot as the speed where the ratio crosses 1/2, "
+            "divided by the x where phi = 1/2. The linear cascade has no v0, so V(t) = "
+            "(c lam t)^(-1/lam) = 2 t^(-1/lam) with the paper's c = 2^-lam/lam holds with no "
+            "fitted constant; the tail rate is the slope of -ln(ratio) against (v/V)^lam where "
+            "the ratio is below 0.05 (theory 2^lam from phi ~ a_1 exp(-(2x)^lam))."
+        )
     lines += ["", "## Details", ""]
     for res in rows:
         sc = res["scene"]["scene"]

@@ -46,7 +46,11 @@ def simulate(scene: Scene | str, progress: Callable[[int, int], None] | None = N
         scene = load_scene(scene)
     if scene.scan is not None:
         return _run_scan(scene, progress)
-    if scene.model == "cascade":
+    if scene.model == "cascade" and scene.switch_off is not None:
+        from .cascade import run_cooling_cascade
+
+        out = run_cooling_cascade(scene, progress)
+    elif scene.model == "cascade":
         from .cascade import run_cascade
 
         out = run_cascade(scene, progress)

@@ -198,9 +198,11 @@ def scene_from_dict(data: dict) -> Scene:
             injection.pop("temperature")
     switch_off = None
     if "switch_off" in effects:
-        if injection is None:
+        if injection is None and sc["model"] != "cascade":
             raise ParameterError(
-                "effects.switch_off", effects["switch_off"], "only with effects.injection"
+                "effects.switch_off",
+                effects["switch_off"],
+                "only with effects.injection (or the cascade's source)",
             )
         _unknown(effects["switch_off"], _SWITCH_OFF, "effects.switch_off")
         switch_off = {**_SWITCH_OFF, **effects["switch_off"]}
