@@ -51,6 +51,7 @@ def _build_parser() -> argparse.ArgumentParser:
 
     p_verify = sub.add_parser("verify", help="check the paper's claims (the claims ledger)")
     p_verify.add_argument("--json", action="store_true", help="print JSON")
+    p_verify.add_argument("--markdown", action="store_true", help="print the Markdown report")
 
     p_phi = sub.add_parser("phi", help="the scaling function phi(x) of the cooling cut-off")
     p_phi.add_argument("--x", required=True, help="x >= 0: a decimal or a power such as 2^-100")
@@ -101,6 +102,11 @@ def _build_parser() -> argparse.ArgumentParser:
     p_val.add_argument("--quick", action="store_true", help="the reduced scenes only")
     p_val.add_argument("--out", default="docs", help="folder for validation.md (default docs)")
 
+    p_docs = sub.add_parser("docs", help="regenerate or check the generated docs")
+    p_docs.add_argument(
+        "--write", action="store_true", help="write docs/api.md and docs/verification.md"
+    )
+
     p_prove = sub.add_parser("prove", help="the symbolic suite: proofs and certified signs")
     p_prove.add_argument("--json", action="store_true", help="print JSON")
 
@@ -112,6 +118,11 @@ def _build_parser() -> argparse.ArgumentParser:
     p_bench.add_argument("--quick", action="store_true", help="small sizes only")
     p_bench.add_argument("--max", action="store_true", help="include 5000 digits")
     p_bench.add_argument("--json", action="store_true", help="print JSON")
+    p_bench.add_argument(
+        "--report",
+        default=None,
+        help="write the Markdown report (with figures) here, e.g. docs/accuracy-cost.md",
+    )
     return parser
 
 
@@ -155,7 +166,7 @@ def _frac(x) -> str:
 def _cmd_verify(args: argparse.Namespace) -> int:
     from .claims import check_all
 
-    if args.json:
+    if args.json or args.markdown:
         claims = check_all()
     else:
         from rich.progress import Progress
@@ -163,6 +174,11 @@ def _cmd_verify(args: argparse.Namespace) -> int:
         with Progress(transient=True, console=_console(stderr=True)) as bar:
             task = bar.add_task("checking claims", total=None)
             claims = check_all(progress=lambda cid: bar.update(task, description=cid))
+    if args.markdown:
+        from .claims import ledger_markdown
+
+        sys.stdout.write(ledger_markdown(claims))
+        return 0
     summary = {
         s: sum(c.status == s for c in claims)
         for s in ("agrees", "qualified", "disagrees", "unverifiable")
@@ -435,6 +451,33 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_docs(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .apidoc import api_markdown
+    from .claims import check_all, ledger_markdown
+    from .tables import write_atomic
+
+    files = {
+        Path("docs/api.md"): api_markdown(),
+        Path("docs/verification.md"): ledger_markdown(check_all()),
+    }
+    stale = [
+        str(p)
+        for p, text in files.items()
+        if not p.exists() or p.read_text(encoding="utf-8") != text
+    ]
+    if args.write:
+        for path, text in files.items():
+            print(write_atomic(path, text))
+        return 0
+    if stale:
+        print(f"cascade-theory: out of date: {', '.join(stale)}", file=sys.stderr)
+        return 1
+    print("docs/api.md and docs/verification.md are current")
+    return 0
+
+
 def _cmd_prove(args: argparse.Namespace) -> int:
     from .symbolic import prove_all
 
@@ -503,6 +546,10 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         "machine": platform.machine(),
         "cpus": os.cpu_count(),
     }
+    if args.report:
+        from .bench import write_report
+
+        print(write_report(rows, machine, args.report), file=sys.stderr)
     if args.json:
         print(json.dumps({"rows": rows, "machine": machine}, indent=1))
         return 0
@@ -593,6 +640,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "sigma": _cmd_sigma,
             "verify": _cmd_verify,
             "prove": _cmd_prove,
+            "docs": _cmd_docs,
             "phi": _cmd_phi,
             "table": _cmd_table,
             "simulate": _cmd_simulate,

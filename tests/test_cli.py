@@ -145,3 +145,12 @@ def test_explore_save(tmp_path):
     assert target.read_bytes().startswith(b"\x89PNG")
     out = run("explore", "--d", "12", "--save", str(target))
     assert out.returncode == 2 and "d = 12" in out.stderr
+
+
+def test_bench_report_quick(tmp_path):
+    target = tmp_path / "accuracy-cost.md"
+    out = run("bench", "phi", "--quick", "--report", str(target))
+    assert out.returncode == 0, out.stderr
+    text = target.read_text()
+    assert "precision follows the cancellation" in text
+    assert (tmp_path / "figures" / "accuracy-cost" / "phi-vs-x.png").exists()

@@ -161,7 +161,7 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
     figures = out / "figures" / "validation"
     figures.mkdir(parents=True, exist_ok=True)
     names = QUICK_SCENES if quick else VALIDATION_SCENES
-    rows = []
+    rows, extra = [], []
     for k, name in enumerate(names):
         result = simulate(name)
         rows.append(result)
@@ -214,6 +214,7 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
         ]
         for name in SCALING_SCENES:
             res = simulate(name)
+            extra.append(res)
             fit, th = res["exponent_fit"], res["exponent_theory"]
             lines.append(
                 f"| {name} | {fit['V']:.3f} | {th['V']:.3f} | {fit['v0']:.3f} | {th['v0']:.3f} |"
@@ -238,6 +239,7 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
         ]
         for name in COOLING_SCENES:
             res = simulate(name)
+            extra.append({k: v for k, v in res.items() if k != "snapshots"})
             fit = res["cutoff_fit"]
             lines.append(
                 f"| {name} | {res['scene']['scene']['lam']:g} | "
@@ -288,6 +290,16 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
         if "histogram" in res:
             lines.append(f"![{sc['name']}](figures/validation/{sc['name']}.png)")
             lines.append("")
-    return write_atomic(
-        out / ("validation-quick.md" if quick else "validation.md"), "\n".join(lines) + "\n"
+    summary = {}
+    for res in rows + extra:
+        keep = {
+            k: v
+            for k, v in res.items()
+            if k not in ("histogram", "snapshots", "per_batch", "energy_series")
+        }
+        summary[res["scene"]["scene"]["name"]] = keep
+    stem = "validation-quick" if quick else "validation"
+    write_atomic(
+        out / f"{stem}.json", json.dumps(summary, indent=1, sort_keys=True, default=_default) + "\n"
     )
+    return write_atomic(out / f"{stem}.md", "\n".join(lines) + "\n")

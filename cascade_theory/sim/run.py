@@ -198,13 +198,22 @@ def _run_scan(scene: Scene, progress) -> dict:
             progress(k + 1, len(scene.scan["rates"]))
     lg = np.log([r["rate"] for r in rows])
     fit = {q: float(np.polyfit(lg, np.log([r[q] for r in rows]), 1)[0]) for q in ("V", "v0")}
-    theory = scaling_exponents(int(scene.d), scene.lam, sigma_theory(scene))
+    sig = sigma_theory(scene)
+    theory = scaling_exponents(int(scene.d), scene.lam, sig)
+    # Eq. (bal) itself, whatever v0 does: ln gamma = const + (lam + d - sigma) ln V
+    # + (sigma - d) ln v0; the slope of ln gamma against that combination should be 1.
+    combo = [
+        (scene.lam + scene.d - sig) * math.log(r["V"]) + (sig - scene.d) * math.log(r["v0"])
+        for r in rows
+    ]
+    bal_slope = float(np.polyfit(combo, lg, 1)[0])
     return {
         "scene": scene.as_dict(),
         "model": "gas",
         "scan": rows,
         "exponent_fit": fit,
         "exponent_theory": theory,
+        "balance_slope": bal_slope,
         "collisions": sum(r["collisions"] for r in rows),
         "wall_seconds": time.perf_counter() - start,
         "partial": False,
