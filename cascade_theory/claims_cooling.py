@@ -249,3 +249,30 @@ def _trend() -> Claim:
         "V normalised as in the paper (int phi dy = 1/(2^lam - 1)), the cut-off moves out as "
         "lam decreases and the flat region x < x_0.999 grows.",
     )
+
+
+@_claim("cutoff-hs-equation")
+def _hs_equation() -> Claim:
+    worst = mpmath.mpf(0)
+    for s in (Fraction(1, 10), Fraction(1), Fraction(7), Fraction(100)):
+        with mpmath.workdps(40):
+            lhs = (2 + to_mpf(s)) * h(s, 1, digits=30)
+            rhs = 1 + h(s / 2, 1, digits=30)
+            worst = max(worst, abs(lhs - rhs) / abs(rhs))
+    with mpmath.workdps(40):
+        eps = mpmath.mpf(10) ** -15
+        g0 = g(0, 1, digits=30)
+        slope = (g(Fraction(1, 10**15), 1, digits=35) - g0) / eps  # g'(0) = -sum 2^-n = -1
+    ok = worst < mpmath.mpf(10) ** -28 and g0 == 1 and abs(slope + 1) < 1e-12
+    return Claim(
+        "cutoff-hs-equation",
+        "VII, Eq. (hs-eq)",
+        "(2 + s) h(s) = 1 + h(s/2) with h(0) = 1; g(s) = (1 + s/2)^-1 g(s/2) with g(0) = 1 "
+        "and g'(0) = -1.",
+        None,
+        f"largest relative residual of Eq. (hs-eq) at s = 0.1, 1, 7, 100: {_n(worst, 3)}; "
+        f"g(0) = {_n(g0)}, g'(0) = {_n(slope, 12)} (difference quotient, step 1e-15)",
+        "agrees" if ok else "disagrees",
+        "h and g from the product of Eq. (hs) at 30 digits",
+        "Eq. (hs-eq) is the Laplace transform of Eq. (phix-eq) with phi(0) = 1.",
+    )

@@ -380,3 +380,60 @@ def _sim_cooling() -> Claim:
         )
 
     return _statistical("sim-cooling-collapse", "VII", statement, build)
+
+
+@_claim("angular-measure")
+def _angular() -> Claim:
+    rows, worst = [], mpmath.mpf(0)
+    with mpmath.workdps(30):
+        for d in (mpmath.mpf("1.5"), mpmath.mpf(2), mpmath.mpf(3), mpmath.mpf(7)):
+            C = 1 / mpmath.beta(mpmath.mpf(1) / 2, (d - 1) / 2)  # Eq. (g)
+
+            def weight_mu(x, d=d, C=C):  # mu = x^2 on [0, 1/2]: dmu mu^(-1/2) = 2 dx
+                return 2 * C * (1 - x * x) ** ((d - 3) / 2)
+
+            m = 2 / (d - 1)  # 1 - mu = t^m removes the endpoint singularity at mu = 1
+
+            def weight_t(t, d=d, C=C, m=m):
+                return C * m * (1 - t**m) ** (-mpmath.mpf(1) / 2)
+
+            half = mpmath.mpf(1) / 2
+            t_half = half ** (1 / m)
+            x_half = mpmath.sqrt(half)
+            total = mpmath.quad(weight_mu, [0, x_half]) + mpmath.quad(weight_t, [0, t_half])
+            # <mu> on the sphere is 1/d (the mean squared cosine of a uniform direction)
+            mean = mpmath.quad(lambda x, f=weight_mu: x * x * f(x), [0, x_half]) + mpmath.quad(
+                lambda t, f=weight_t, m=m: (1 - t**m) * f(t), [0, t_half]
+            )
+            worst = max(worst, abs(total - 1), abs(mean - 1 / d))
+            rows.append(
+                f"d = {mpmath.nstr(d, 3)}: norm {mpmath.nstr(total, 15)}, <mu> = "
+                f"{mpmath.nstr(mean, 12)}"
+            )
+    return Claim(
+        "angular-measure",
+        "IV B, Eq. (g)",
+        "<g> = C int_0^1 g(mu) mu^(-1/2) (1 - mu)^((d-3)/2) dmu with C = 1/B(1/2, (d-1)/2) "
+        "normalises the uniform impact direction.",
+        None,
+        "; ".join(rows),
+        "agrees" if worst < 1e-25 else "disagrees",
+        "mpmath quadrature at 30 digits; <mu> = 1/d for a uniform direction",
+        "mu = cos^2(theta) of a uniform direction in d dimensions is Beta(1/2, (d-1)/2).",
+    )
+
+
+@_claim("homogeneity-index")
+def _homogeneity() -> Claim:
+    return Claim(
+        "homogeneity-index",
+        "II, Eq. (rate-1d)",
+        "For a central potential U(r) ~ r^-nu the homogeneity index is lam = 1 - 2(d-1)/nu; "
+        "lam = 1 hard spheres, lam = 0 Maxwell molecules.",
+        None,
+        "a definition quoted from the cited literature; the toolkit takes lam as a parameter",
+        "unverifiable",
+        "none (a cited result)",
+        "Hard spheres are nu -> oo (lam = 1) and Maxwell molecules nu = 2(d-1) (lam = 0), "
+        "consistent with the formula.",
+    )

@@ -209,25 +209,37 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
             "",
             "## V and v0 against the injection rate (Sec. VI)",
             "",
-            "| scene | exponent of V: fit | theory | exponent of v0: fit | theory |",
-            "|---|---|---|---|---|",
+            "| scene | exponent of V: fit | theory | exponent of v0: fit | theory | "
+            "Eq. (bal) slope (1 if it holds) |",
+            "|---|---|---|---|---|---|",
         ]
+        notes = []
         for name in SCALING_SCENES:
             res = simulate(name)
             extra.append(res)
             fit, th = res["exponent_fit"], res["exponent_theory"]
             lines.append(
-                f"| {name} | {fit['V']:.3f} | {th['V']:.3f} | {fit['v0']:.3f} | {th['v0']:.3f} |"
+                f"| {name} | {fit['V']:.3f} | {th['V']:.3f} | {fit['v0']:.3f} | {th['v0']:.3f} "
+                f"| {res['balance_slope']:.3f} |"
             )
             plot_scaling(res, figures / f"{name}.png")
             rows_txt = ", ".join(
                 f"gamma = {r['rate']:g}: V = {r['V']:.3g}, v0 = {r['v0']:.3g}" for r in res["scan"]
             )
-            lines.append("")
-            lines.append(f"{name}: {rows_txt} (wall {res['wall_seconds']:.0f} s).")
-            lines.append("")
-            lines.append(f"![{name}](figures/validation/{name}.png)")
-            lines.append("")
+            notes += [
+                f"{name}: {rows_txt} (wall {res['wall_seconds']:.0f} s).",
+                "",
+                f"![{name}](figures/validation/{name}.png)",
+                "",
+            ]
+        lines += ["", *notes]
+        lines.append(
+            "The theory exponents assume the asymptotic regime of Sec. VI; for sigma > d + 2 they "
+            "assume v0 constant. With sigma - d - 2 = 0.149 (2D hard spheres) the tail keeps a "
+            "sizeable share of the energy over any accessible V/v0, v0 falls with gamma, and V "
+            "grows more slowly; the Eq. (bal) column tests the balance itself with the measured "
+            "V and v0 (the slope of ln gamma against (lam + d - sigma) ln V + (sigma - d) ln v0)."
+        )
     if not quick:
         lines += [
             "",
