@@ -149,11 +149,12 @@ def _run(u, m, tree, lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until,
     nvec = np.zeros(d)
     q1 = 1.0 - p
     updates = 0
+    total = tree_total(tree) if lam != 0.0 else 0.0  # running sum of m, rebuilt with the tree
     while True:
         if lam == 0.0:
             coll_rate = (n - 1) / 2.0
         else:
-            coll_rate = (n - 1) / n * tree_total(tree)
+            coll_rate = (n - 1) / n * total
         inj_rate = n * gamma if (inj_kind > 0 and t < inj_until) else 0.0
         rate = coll_rate + inj_rate
         dt = -math.log(1.0 - np.random.random()) / rate
@@ -181,6 +182,7 @@ def _run(u, m, tree, lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until,
                 for idx in (k, kk):
                     new = _speed_pow(u, idx, lam)
                     _fenwick_add(tree, idx, new - m[idx])
+                    total += new - m[idx]
                     m[idx] = new
             continue
         acc[4] += 1
@@ -190,7 +192,7 @@ def _run(u, m, tree, lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until,
             if j >= i:
                 j += 1
         else:
-            i = _fenwick_find(tree, np.random.random() * tree_total(tree))
+            i = _fenwick_find(tree, np.random.random() * total)
             j = np.random.randint(n - 1)
             if j >= i:
                 j += 1
@@ -216,11 +218,13 @@ def _run(u, m, tree, lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until,
             mj = _speed_pow(u, j, lam)
             _fenwick_add(tree, i, mi - m[i])
             _fenwick_add(tree, j, mj - m[j])
+            total += (mi - m[i]) + (mj - m[j])
             m[i] = mi
             m[j] = mj
             updates += 1
             if updates >= 4 * n:  # rebuild: no drift of the float sums
                 tree[:] = _fenwick_build(m)
+                total = tree_total(tree)
                 updates = 0
 
 
