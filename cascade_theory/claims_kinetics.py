@@ -4,8 +4,8 @@ The 1D rule, Haff's law, the exact Lorentzian, the divergences of the stationary
 states and the simulation statements.
 
 The simulation statements are statistical: they are read from
-``docs/validation.json``, written by ``cascade-theory validate`` (the reference
-simulations), and carry their intervals.
+``cascade_theory/data/validation.json``, written by ``cascade-theory validate``
+(the reference simulations), and carry their intervals.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from .claims import Claim, _claim
 
 __all__: list[str] = []
 
-_VALIDATION = Path(__file__).resolve().parent.parent / "docs" / "validation.json"
+_VALIDATION = Path(__file__).resolve().parent / "data" / "validation.json"
 
 
 def _validation() -> dict | None:
@@ -173,7 +173,7 @@ def _statistical(cid: str, section: str, statement: str, build) -> Claim:
             section,
             statement,
             None,
-            "docs/validation.json not found",
+            "cascade_theory/data/validation.json not found",
             "unverifiable",
             "reference simulations (cascade-theory validate)",
             "Run cascade-theory validate to produce the simulation results.",
@@ -215,7 +215,7 @@ def _sim_sigma() -> Claim:
             None,
             "; ".join(rows),
             "agrees" if ok else "qualified",
-            "statistical: nonlinear DSMC (docs/validation.json), 95% intervals",
+            "statistical: nonlinear DSMC (cascade_theory/data/validation.json), 95% intervals",
             "Intervals combine batch means over time blocks with the fit-window "
             "systematic; the local exponent of the gas drifts slowly towards the theory "
             "as v/v0 grows, so agreement needs a long range between v0 and V.",
@@ -374,7 +374,7 @@ def _sim_cooling() -> Claim:
             None,
             "; ".join(rows),
             "qualified" if ok else "disagrees",
-            "statistical: the freely cooling linear cascade (docs/validation.json)",
+            "statistical: the freely cooling linear cascade (cascade_theory/data/validation.json)",
             "Checked on the linear tail process (the equation phi solves), not on the "
             "nonlinear 1D bins simulation of the paper, which is not built yet.",
         )

@@ -311,7 +311,8 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
         }
         summary[res["scene"]["scene"]["name"]] = keep
     stem = "validation-quick" if quick else "validation"
-    write_atomic(
-        out / f"{stem}.json", json.dumps(summary, indent=1, sort_keys=True, default=_default) + "\n"
-    )
+    # the ledger reads the full results from the package, so installed copies have them too
+    data = (out / f"{stem}.json") if quick else Path(__file__).resolve().parent.parent / "data"
+    target = data if quick else data / "validation.json"
+    write_atomic(target, json.dumps(summary, indent=1, sort_keys=True, default=_default) + "\n")
     return write_atomic(out / f"{stem}.md", "\n".join(lines) + "\n")
