@@ -165,6 +165,10 @@ def _psi() -> Claim:
     )
 
 
+def _missing(cid: str, section: str, statement: str, what: str) -> Claim:
+    return Claim(cid, section, statement, None, what, "unverifiable", "statistical", "")
+
+
 def _statistical(cid: str, section: str, statement: str, build) -> Claim:
     data = _validation()
     if data is None:
@@ -231,16 +235,7 @@ def _sim_lorentz() -> Claim:
     def build(data):
         lz = data.get("driven-1d-maxwell", {}).get("lorentzian")
         if not lz:
-            return Claim(
-                "sim-lorentzian",
-                "VI, Fig. (lorentz)",
-                statement,
-                None,
-                "no fit",
-                "unverifiable",
-                "statistical",
-                "",
-            )
+            return _missing("sim-lorentzian", "VI, Fig. (lorentz)", statement, "no fit")
         ok = lz["ks"] < lz["ks_critical_5pct"]
         return Claim(
             "sim-lorentzian",
@@ -268,16 +263,7 @@ def _sim_scales_1d() -> Claim:
     def build(data):
         res = data.get("scaling-gamma-1d-maxwell")
         if not res:
-            return Claim(
-                "sim-scales-1d-maxwell",
-                "VI",
-                statement,
-                None,
-                "no scan",
-                "unverifiable",
-                "statistical",
-                "",
-            )
+            return _missing("sim-scales-1d-maxwell", "VI", statement, "no scan")
         row = min(res["scan"], key=lambda r: abs(r["rate"] - 1e-4))
         fit, th = res["exponent_fit"], res["exponent_theory"]
         ok = abs(fit["V"] - th["V"]) < 0.1 and abs(fit["v0"] - th["v0"]) < 0.1
@@ -310,16 +296,7 @@ def _sim_scales_2d() -> Claim:
     def build(data):
         res = data.get("scaling-gamma-2d-hard-spheres")
         if not res:
-            return Claim(
-                "sim-scales-2d-hard-spheres",
-                "VI",
-                statement,
-                None,
-                "no scan",
-                "unverifiable",
-                "statistical",
-                "",
-            )
+            return _missing("sim-scales-2d-hard-spheres", "VI", statement, "no scan")
         fit, th = res["exponent_fit"], res["exponent_theory"]
         rows = ", ".join(
             f"gamma = {r['rate']:g}: V = {r['V']:.3g}, v0 = {r['v0']:.3g}" for r in res["scan"]

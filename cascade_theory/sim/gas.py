@@ -111,6 +111,23 @@ def _unit_vector(d, out):
 
 
 @njit(cache=True)
+def _partner(n, i):
+    """A particle index uniform among the n - 1 others than i."""
+    j = np.random.randint(n - 1)
+    return j + 1 if j >= i else j
+
+
+@njit(cache=True)
+def _normal_relative(u, i, j, nvec):
+    """(u_i - u_j).n for a fresh uniform unit vector n (stored in nvec)."""
+    _unit_vector(u.shape[1], nvec)
+    gn = 0.0
+    for c in range(u.shape[1]):
+        gn += (u[i, c] - u[j, c]) * nvec[c]
+    return gn
+
+
+@njit(cache=True)
 def _speed_pow(u, i, lam):
     s = 0.0
     for k in range(u.shape[1]):
@@ -163,9 +180,7 @@ def _run(u, m, tree, lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until,
         t += dt
         if inj_rate > 0.0 and np.random.random() * rate < inj_rate:
             k = np.random.randint(n)
-            kk = np.random.randint(n - 1)
-            if kk >= k:
-                kk += 1
+            kk = _partner(n, k)
             if inj_kind == 1:  # lottery: award the loss counter
                 energy = acc[2]
                 acc[2] = 0.0
@@ -188,18 +203,10 @@ def _run(u, m, tree, lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until,
         acc[4] += 1
         if lam == 0.0:
             i = np.random.randint(n)
-            j = np.random.randint(n - 1)
-            if j >= i:
-                j += 1
         else:
             i = _fenwick_find(tree, np.random.random() * total)
-            j = np.random.randint(n - 1)
-            if j >= i:
-                j += 1
-        _unit_vector(d, nvec)
-        gn = 0.0
-        for c in range(d):
-            gn += (u[i, c] - u[j, c]) * nvec[c]
+        j = _partner(n, i)
+        gn = _normal_relative(u, i, j, nvec)
         if lam != 0.0:
             bound = m[i] + m[j]
             rate_ij = abs(gn) if lam == 1.0 else abs(gn) ** lam
@@ -248,13 +255,8 @@ def _plain(u, lam, p, n_trials, bound):
     accepted = 0
     for _ in range(n_trials):
         i = np.random.randint(n)
-        j = np.random.randint(n - 1)
-        if j >= i:
-            j += 1
-        _unit_vector(d, nvec)
-        gn = 0.0
-        for c in range(d):
-            gn += (u[i, c] - u[j, c]) * nvec[c]
+        j = _partner(n, i)
+        gn = _normal_relative(u, i, j, nvec)
         if np.random.random() * bound >= abs(gn) ** lam:
             continue
         for c in range(d):
