@@ -330,7 +330,11 @@ def _sim_cooling() -> Claim:
 
     def build(data):
         rows, ok = [], True
-        for name in ("cooling-cascade-hard-spheres", "cooling-cascade-lam-half"):
+        for name in (
+            "cooling-1d-hard-spheres",
+            "cooling-cascade-hard-spheres",
+            "cooling-cascade-lam-half",
+        ):
             res = data.get(name)
             if not res:
                 ok = False
@@ -350,10 +354,13 @@ def _sim_cooling() -> Claim:
             statement,
             None,
             "; ".join(rows),
-            "qualified" if ok else "disagrees",
-            "statistical: the freely cooling linear cascade (cascade_theory/data/validation.json)",
-            "Checked on the linear tail process (the equation phi solves), not on the "
-            "nonlinear 1D bins simulation of the paper, which is not built yet.",
+            "agrees" if ok else "disagrees",
+            "the nonlinear 1D velocity-bin integrator and the freely cooling linear cascade "
+            "(cascade_theory/data/validation.json)",
+            "The nonlinear 1D Boltzmann equation (deterministic bin integrator, lam = 1) and the "
+            "linear tail process (lam = 1 and 1/2) both collapse onto the exact phi; the "
+            "paper's Monte Carlo over bins is not built, the deterministic integrator has no "
+            "noise to average.",
         )
 
     return _statistical("sim-cooling-collapse", "VII", statement, build)

@@ -184,3 +184,34 @@ def test_cooling_cascade_collapses_onto_phi(lam):
     # V(t) = (c lam t)^(-1/lam), c = 2^-lam/lam (Sec. VII): exponent -1/lam within 10%
     assert abs(res["cutoff_decay_exponent"] * lam + 1) < 0.1
     assert abs(res["cutoff_fit"]["A"] / 2 - 1) < 0.3
+
+
+def test_bins_conserve_and_collapse():
+    from cascade_theory.sim.bins import cooling_run
+    from cascade_theory.sim.observe import cutoff_collapse
+
+    res = cooling_run(gamma=1e-2, v_inj=30.0, t_steady=4.0, t_cool=0.3, snapshots=4, per_decade=10)
+    assert res["mass_error"] < 1e-12 and abs(res["momentum"]) < 1e-12  # exact splitting
+    v, fs = res["v"], res["f_steady"]
+    ok = (v > 0) & (fs > 0)
+    coll = cutoff_collapse(
+        [v[ok]] * 4,
+        [s["f"][ok] / fs[ok] for s in res["snapshots"]],
+        [s["t"] for s in res["snapshots"]],
+        1.0,
+    )
+    assert coll["collapse_max_deviation"] < 0.1  # a short range: the full scene gets 0.02
+    assert 1.5 < coll["tail_rate"] < 2.5  # phi ~ a_1 exp(-2x)
+
+
+def test_bins_scene_refusals():
+    from cascade_theory.sim.bins import run_bins
+
+    s = scene_from_dict(
+        {
+            "scene": {"model": "bins", "d": 1, "duration": 2.0},
+            "effects": {"injection": {"kind": "lottery", "rate": 0.01}},
+        }
+    )
+    with pytest.raises(ValueError, match="maxwellian"):
+        run_bins(s)

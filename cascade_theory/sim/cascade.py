@@ -130,8 +130,7 @@ def run_cooling_cascade(scene: Scene, progress: Callable[[int, int], None] | Non
     deviation is then the largest ``|ratio - phi(v/V)|`` where
     ``0.05 <= phi <= 0.95``.
     """
-    from ..asymptotics import x_at_level
-    from ..cutoff import phi
+    from .observe import cutoff_collapse
 
     start = time.perf_counter()
     if scene.d != 1:
@@ -169,30 +168,19 @@ def run_cooling_cascade(scene: Scene, progress: Callable[[int, int], None] | Non
     centers = np.sqrt(edges[:-1] * edges[1:])
     filled = stationary > 0
     out: dict = {"events": events, "lines": n, "partial": False, "snapshots": []}
-    x_half = float(x_at_level(0.5, str(lam) if lam != 1 else 1, digits=10)) if p == 0.5 else None
-    measured_V, deviations = [], []
-    for j, t in enumerate(times):
-        ratio = np.where(filled, late[j] / np.where(filled, stationary, 1), np.nan)
-        snap = {"t": t, "v": centers[filled].tolist(), "ratio": ratio[filled].tolist()}
-        vv, rr = centers[filled], ratio[filled]
-        cross = np.nonzero((rr[:-1] >= 0.5) & (rr[1:] < 0.5))[0]
-        if x_half is not None and cross.size:
-            i = cross[0]
-            f = (rr[i] - 0.5) / (rr[i] - rr[i + 1])
-            v_half = math.exp(math.log(vv[i]) + f * math.log(vv[i + 1] / vv[i]))
-            Vt = v_half / x_half
-            theory = [float(phi(float(x), str(lam) if lam != 1 else 1, digits=8)) for x in vv / Vt]
-            theory = np.array(theory)
-            band = (theory >= 0.05) & (theory <= 0.95)
-            dev = float(np.max(np.abs(rr[band] - theory[band]))) if band.any() else float("nan")
-            snap.update({"V": Vt, "phi": theory.tolist(), "max_deviation": dev})
-            measured_V.append(Vt)
-            deviations.append(dev)
-        out["snapshots"].append(snap)
+    vs, rs = [], []
+    for j in range(len(times)):
+        ratio = late[j][filled] / stationary[filled]
+        vs.append(centers[filled])
+        rs.append(ratio)
         if progress:
             progress(j + 1, len(times))
-    if deviations:
-        out["collapse_max_deviation"] = max(deviations)
+    coll = cutoff_collapse(vs, rs, times, lam) if p == 0.5 else {"snapshots": []}
+    out["snapshots"] = coll["snapshots"]
+    measured_V = [snap["V"] for snap in coll["snapshots"] if "V" in snap]
+    for key in ("collapse_max_deviation", "tail_rate", "tail_rate_theory"):
+        if key in coll:
+            out[key] = coll[key]
     if len(measured_V) >= 2:
         slope, intercept = np.polyfit(np.log(times[: len(measured_V)]), np.log(measured_V), 1)
         out["cutoff_decay_exponent"] = float(slope)
@@ -203,15 +191,5 @@ def run_cooling_cascade(scene: Scene, progress: Callable[[int, int], None] | Non
             "A_theory": 2.0 if p == 0.5 else None,  # V = (c lam t)^(-1/lam), c lam = 2^-lam
             "b_theory": -1 / lam,
         }
-        # tail: ln(ratio) against (v/V)^lam where the ratio is small, pooled over snapshots
-        xs, ys = [], []
-        for snap, Vt in zip(out["snapshots"], measured_V, strict=False):
-            vv, rr = np.array(snap["v"]), np.array(snap["ratio"])
-            tail = (rr > 1e-8) & (rr < 0.05)
-            xs += list((vv[tail] / Vt) ** lam)
-            ys += list(np.log(rr[tail]))
-        if len(xs) >= 3:
-            out["tail_rate"] = float(-np.polyfit(xs, ys, 1)[0])
-            out["tail_rate_theory"] = 2**lam  # phi ~ a_1 exp(-(2x)^lam)
     out["wall_seconds"] = time.perf_counter() - start
     return out

@@ -32,6 +32,7 @@ import numpy as np
 
 __all__ = [
     "batch_tail_exponent",
+    "cutoff_collapse",
     "density",
     "log_edges",
     "log_histogram",
@@ -211,3 +212,46 @@ def log_histogram(speeds: np.ndarray, edges: np.ndarray) -> np.ndarray:
     n = len(edges) - 1
     keep = (idx >= 0) & (idx < n)
     return np.bincount(idx[keep].astype(np.int64), minlength=n)[:n]
+
+
+def cutoff_collapse(vs, ratios, times, lam: float) -> dict:
+    """Collapse of snapshots ``f(v, t)/f_s(v)`` onto the exact ``phi(v/V(t))`` (Sec. VII).
+
+    ``V(t)`` is measured from each snapshot as the speed where the ratio first
+    crosses 1/2 (log-linear interpolation), divided by the ``x`` where
+    ``phi = 1/2``; the deviation is the largest ``|ratio - phi(v/V)|`` where
+    ``0.05 <= phi <= 0.95``.  The tail rate is the slope of ``-ln(ratio)``
+    against ``(v/V)^lam`` where the ratio lies in ``(1e-8, 0.05)``, pooled over
+    snapshots (theory ``2^lam``, from ``phi ~ a_1 exp(-(2x)^lam)``).
+    """
+    from ..asymptotics import x_at_level
+    from ..cutoff import phi
+
+    lam_arg = 1 if lam == 1 else str(lam)
+    x_half = float(x_at_level(0.5, lam_arg, digits=10))
+    snaps, deviations, xs, ys = [], [], [], []
+    for vv, rr, t in zip(vs, ratios, times, strict=True):
+        vv, rr = np.asarray(vv, dtype=float), np.asarray(rr, dtype=float)
+        snap = {"t": float(t), "v": vv.tolist(), "ratio": rr.tolist()}
+        cross = np.nonzero((rr[:-1] >= 0.5) & (rr[1:] < 0.5))[0]
+        if cross.size:
+            i = cross[0]
+            frac = (rr[i] - 0.5) / (rr[i] - rr[i + 1])
+            v_half = math.exp(math.log(vv[i]) + frac * math.log(vv[i + 1] / vv[i]))
+            Vt = v_half / x_half
+            theory = np.array([float(phi(float(x), lam_arg, digits=8)) for x in vv / Vt])
+            band = (theory >= 0.05) & (theory <= 0.95)
+            dev = float(np.max(np.abs(rr[band] - theory[band]))) if band.any() else float("nan")
+            snap.update({"V": Vt, "phi": theory.tolist(), "max_deviation": dev})
+            deviations.append(dev)
+            tail = (rr > 1e-8) & (rr < 0.05) & (vv > v_half)
+            xs += list((vv[tail] / Vt) ** lam)
+            ys += list(np.log(rr[tail]))
+        snaps.append(snap)
+    out: dict = {"snapshots": snaps}
+    if deviations:
+        out["collapse_max_deviation"] = max(deviations)
+    if len(xs) >= 3:
+        out["tail_rate"] = float(-np.polyfit(xs, ys, 1)[0])
+        out["tail_rate_theory"] = 2**lam
+    return out

@@ -28,6 +28,89 @@ VALIDATION_SCENES = [
 QUICK_SCENES = ["cascade-3d-hard-spheres-quick", "driven-2d-maxwell-quick"]
 SCALING_SCENES = ["scaling-gamma-1d-maxwell", "scaling-gamma-2d-hard-spheres"]
 COOLING_SCENES = ["cooling-cascade-hard-spheres", "cooling-cascade-lam-half"]
+BINS_SCENES = ["cooling-1d-hard-spheres"]
+
+
+def plot_bins(result: dict, folder: Path) -> list[Path]:
+    """The paper's three cooling figures: snapshots, collapse, V(t) with the fit."""
+    from ..cutoff import phi
+    from ..plots import _pyplot, _save
+
+    plt = _pyplot()
+    name = result["scene"]["scene"]["name"]
+    paths = []
+    v = np.array(result["steady"]["v"])
+    fs = np.array(result["steady"]["f"])
+    widths = v * (10 ** (1 / 32) - 10 ** (-1 / 32))  # log grid, 16 per decade
+    fig, ax = plt.subplots(figsize=(5.2, 4))
+    ax.loglog(v, fs / widths, "-", color="k", label="steady state")
+    for snap, marker in zip(result["snapshots"][::2], "osd", strict=False):
+        ratio = np.array(snap["ratio"])
+        ax.loglog(
+            v[::2],
+            (ratio * fs / widths)[::2],
+            marker,
+            ms=3,
+            mfc="none",
+            label=f"t = {snap['t']:.2f} after switch-off",
+        )
+    guide = (v > 1) & (v < 100)
+    ax.loglog(
+        v[guide],
+        0.3 * (v[guide] / v[guide][0]) ** -3 * (fs / widths)[guide][0],
+        "--",
+        color="0.5",
+        label="slope -3",
+    )
+    ax.set_ylim(1e-12, None)
+    ax.set_xlabel("v")
+    ax.set_ylabel("f(v, t)")
+    ax.legend(frameon=False, fontsize=7)
+    paths.append(_save(fig, folder / f"{name}-snapshots.png"))
+    fig, ax = plt.subplots(figsize=(5.2, 4))
+    for snap in result["snapshots"]:
+        if "V" in snap:
+            x = np.array(snap["v"]) / snap["V"]
+            keep = (x > 1e-2) & (x < 6)
+            ax.semilogx(
+                x[keep],
+                np.array(snap["ratio"])[keep],
+                "o",
+                ms=3,
+                mfc="none",
+                label=f"t = {snap['t']:.2f}",
+            )
+    xs = np.logspace(-2, np.log10(6), 200)
+    ax.semilogx(
+        xs,
+        [float(phi(float(x), 1, digits=8)) for x in xs],
+        "-",
+        color="k",
+        label="phi(x), Eq. (phi-sol)",
+    )
+    ax.set_xlabel("x = v / V(t)")
+    ax.set_ylabel("f(v, t) / f_s(v)")
+    ax.legend(frameon=False, fontsize=7)
+    paths.append(_save(fig, folder / f"{name}-collapse.png"))
+    fit = result["cutoff_fit"]
+    t = np.array([s["t"] for s in result["snapshots"] if "V" in s])
+    V = np.array([s["V"] for s in result["snapshots"] if "V" in s])
+    fig, ax = plt.subplots(figsize=(5.2, 4))
+    ax.loglog(t, V, "o", color="k", label="V(t) measured")
+    tt = np.logspace(np.log10(t[0]), np.log10(t[-1]), 50)
+    ax.loglog(
+        tt,
+        fit["V0"] * (1 + fit["a"] * tt) ** fit["b"],
+        "-",
+        color="C3",
+        label=f"fit to Eq. (decaysoln): b = {fit['b']:.3f}",
+    )
+    ax.loglog(tt, V[0] * (tt / t[0]) ** -1, "--", color="0.5", label="slope -1")
+    ax.set_xlabel("t after switch-off")
+    ax.set_ylabel("V(t)")
+    ax.legend(frameon=False, fontsize=8)
+    paths.append(_save(fig, folder / f"{name}-vt.png"))
+    return paths
 
 
 def plot_collapse(result: dict, path: str | Path) -> Path:
@@ -260,10 +343,24 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
                 f"{res.get('tail_rate', float('nan')):.3f} ({res.get('tail_rate_theory', 0):.3f}) |"
             )
             plot_collapse(res, figures / f"{name}.png")
+        for name in BINS_SCENES:
+            res = simulate(name)
+            extra.append({k: v for k, v in res.items() if k not in ("snapshots", "steady")})
+            fit = res["cutoff_fit"]
+            lines.append(
+                f"| {name} (nonlinear, bins) | 1 | {res['collapse_max_deviation']:.4f} | "
+                f"{fit['b']:.4f} +- {fit['b_err']:.4f} (-1) | c = {fit['c']:.4f} +- "
+                f"{fit['c_err']:.4f} ({fit['c_theory']:g}) | {res['tail_rate']:.3f} (2.000) |"
+            )
+            plot_bins(res, figures)
         lines.append("")
         for name in COOLING_SCENES:
             lines.append(f"![{name}](figures/validation/{name}.png)")
             lines.append("")
+        for name in BINS_SCENES:
+            for kind in ("snapshots", "collapse", "vt"):
+                lines.append(f"![{name} {kind}](figures/validation/{name}-{kind}.png)")
+                lines.append("")
         lines.append(
             "V(t) is measured from each snapshot as the speed where the ratio crosses 1/2, "
             "divided by the x where phi = 1/2. The linear cascade has no v0, so V(t) = "

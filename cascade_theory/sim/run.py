@@ -57,7 +57,9 @@ def simulate(scene: Scene | str, progress: Callable[[int, int], None] | None = N
     elif scene.model == "gas":
         out = _run_gas(scene, progress)
     else:
-        raise NotImplementedError("model 'bins' is reserved for the freely cooling issue")
+        from .bins import run_bins
+
+        out = run_bins(scene, progress)
     result = {"scene": scene.as_dict(), "model": scene.model, **out}
     if scene.observe.get("tail_exponent"):
         result["sigma_theory"] = sigma_theory(scene)
