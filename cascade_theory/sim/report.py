@@ -326,7 +326,7 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
     if not quick:
         lines += [
             "",
-            "## Freely cooling cascade: the collapse onto phi (Sec. VII)",
+            "## Freely cooling states: the collapse onto phi (Sec. VII)",
             "",
             "| scene | lam | collapse max deviation (0.05 <= phi <= 0.95) | V(t) = A t^b: "
             "b (theory) | A (theory) | tail rate (theory) |",
