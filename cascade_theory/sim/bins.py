@@ -38,7 +38,7 @@ class BinGrid:
     --------
     >>> g = BinGrid(1e-3, 10.0, 10, p=0.5)
     >>> g.v.size, bool(np.allclose(g.v, -g.v[::-1]))
-    (80, True)
+    (82, True)
     """
 
     def __init__(self, w_min: float, w_max: float, per_decade: int, p: float, lam: float = 1.0):
