@@ -340,6 +340,7 @@ def _sim_cooling() -> Claim:
         rows, ok = [], True
         for name in (
             "cooling-1d-hard-spheres",
+            "cooling-1d-hard-spheres-deterministic",
             "cooling-cascade-hard-spheres",
             "cooling-cascade-lam-half",
         ):
@@ -365,10 +366,9 @@ def _sim_cooling() -> Claim:
             "agrees" if ok else "disagrees",
             "the nonlinear 1D velocity-bin integrator and the freely cooling linear cascade "
             "(cascade_theory/data/validation.json)",
-            "The nonlinear 1D Boltzmann equation (deterministic bin integrator, lam = 1) and the "
-            "linear tail process (lam = 1 and 1/2) both collapse onto the exact phi; the "
-            "paper's Monte Carlo over bins is not built, the deterministic integrator has no "
-            "noise to average.",
+            "The nonlinear 1D Boltzmann equation (the paper's Monte Carlo over velocity bins and "
+            "a deterministic integrator on the same grid, lam = 1) and the linear tail process "
+            "(lam = 1 and 1/2) all collapse onto the exact phi.",
         )
 
     return _statistical("sim-cooling-collapse", "VII", statement, build)

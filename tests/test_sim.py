@@ -215,3 +215,32 @@ def test_bins_scene_refusals():
     )
     with pytest.raises(ValueError, match="maxwellian"):
         run_bins(s)
+
+
+def test_bins_monte_carlo_conserves_and_agrees_with_deterministic():
+    from cascade_theory.sim.bins import cooling_run, cooling_run_mc
+
+    common = {
+        "gamma": 1e-2,
+        "v_inj": 30.0,
+        "t_steady": 3.0,
+        "t_cool": 0.2,
+        "snapshots": 2,
+        "per_decade": 10,
+    }
+    mc = cooling_run_mc(**common, eta=2e-3, seed=3)
+    assert mc["mass_error"] < 1e-12 and abs(mc["momentum"]) < 1e-12  # both bins move each event
+    det = cooling_run(**common, top=5.0)
+    v = mc["v"]
+    band = (v > 1) & (v < 7.5) & (det["f_steady"] > 0)
+    # the Monte Carlo mean is the deterministic step: steady states agree in the power-law range
+    assert np.max(np.abs(mc["f_steady"][band] / det["f_steady"][band] - 1)) < 0.15
+    again = cooling_run_mc(**common, eta=2e-3, seed=3)
+    assert np.array_equal(again["f_steady"], mc["f_steady"])  # same seed, same result
+
+
+def test_scene_method_keys():
+    from cascade_theory.params import ParameterError
+
+    with pytest.raises(ParameterError, match=r"scene\.method"):
+        scene_from_dict({"scene": {"model": "bins", "d": 1, "method": "exact"}})

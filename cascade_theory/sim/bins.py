@@ -8,12 +8,12 @@ between its two neighbouring bins so that mass and momentum are conserved
 exactly (linear weights).  Summed over ordered pairs the momentum change
 ``q (v_b - v_a)`` cancels by antisymmetry.
 
-The integrator is deterministic: the expected transfer of every pair in each
-step (explicit Euler with an adaptive step,
-``dt <= cfl / max_a sum_b |v_a - v_b|^lam f_b``), so the collapse is measured
-without Monte Carlo noise.  The paper's Monte Carlo over bin pairs is not
-built yet: a batched multinomial version was tried and dropped, because fixed
-mass quanta overdraw the nearly empty tail bins and break conservation.
+Two integrators share the grid.  ``cooling_run`` is deterministic: the
+expected transfer of every pair in each step (explicit Euler with an adaptive
+step, ``dt <= cfl / max_a sum_b |v_a - v_b|^lam f_b``), so the collapse is
+measured without Monte Carlo noise.  ``cooling_run_mc`` is the paper's Monte
+Carlo over pairs of bins (:func:`monte_carlo_step`), whose mean is the
+deterministic step.
 
 Injection (steady state): particles are removed uniformly at rate ``gamma`` and
 re-injected from a Gaussian of standard deviation ``V_inj``; after switch-off
@@ -93,9 +93,12 @@ def cooling_run(
     snapshots: int = 4,
     per_decade: int = 16,
     cfl: float = 0.2,
+    top: float = 20.0,
     progress: Callable[[int, int], None] | None = None,
 ) -> dict:
     """Drive to a steady state, switch injection off, record equally spaced snapshots.
+
+    The grid spans ``1e-4`` to ``top * v_inj``.
 
     Returns the grid, the steady state ``f_s`` (averaged over the last tenth of
     the driven phase), the snapshots ``f(v, t)``, the conservation errors and
@@ -103,7 +106,7 @@ def cooling_run(
     """
     start = time.perf_counter()
     p = (1 - r) / 2
-    grid = BinGrid(1e-4, 20 * v_inj, per_decade, p, lam)
+    grid = BinGrid(1e-4, top * v_inj, per_decade, p, lam)
     f = grid.gaussian(1.0)
     inj = grid.gaussian(v_inj)
     mass0, mom0 = f.sum(), float(np.dot(f, grid.v))
@@ -178,16 +181,21 @@ def run_bins(scene, progress=None) -> dict:
     t_cool = snaps_abs[-1] - t_steady
     n = len(snaps_abs)
     # equally spaced snapshots (the scene lists them; the integrator lands on them)
-    res = cooling_run(
-        lam=scene.lam,
-        r=scene.r,
-        gamma=scene.injection["rate"],
-        v_inj=math.sqrt(scene.injection["temperature"]),
-        t_steady=t_steady,
-        t_cool=t_cool,
-        snapshots=n,
-        progress=progress,
-    )
+    common = {
+        "lam": scene.lam,
+        "r": scene.r,
+        "gamma": scene.injection["rate"],
+        "v_inj": math.sqrt(scene.injection["temperature"]),
+        "t_steady": t_steady,
+        "t_cool": t_cool,
+        "snapshots": n,
+    }
+    twin = None
+    if scene.method == "monte-carlo":
+        res = cooling_run_mc(**common, eta=scene.eta, seed=scene.seed, progress=progress)
+        twin = cooling_run(**common, top=5.0)  # the same grid, deterministically
+    else:
+        res = cooling_run(**common, progress=progress)
     v, fs = res["v"], res["f_steady"]
     ok = (v > 0) & (fs > 1e-300)
     vs = [v[ok]] * n
@@ -195,7 +203,8 @@ def run_bins(scene, progress=None) -> dict:
     ts = [snap["t"] for snap in res["snapshots"]]
     coll = cutoff_collapse(vs, rs, ts, scene.lam)
     out = {
-        "steps": res["steps"],
+        "method": scene.method,
+        "steps": res.get("steps", res.get("events")),
         "mass_error": res["mass_error"],
         "momentum": res["momentum"],
         "partial": False,
@@ -242,5 +251,205 @@ def run_bins(scene, progress=None) -> dict:
                     "c_theory": 1 - p**2 - (1 - p) ** 2,  # Sec. VII, with int phi dx = 1
                 }
             )
-    out["wall_seconds"] = res["wall_seconds"]
+    if twin is not None:
+        out["events"] = res["events"]
+        v_inj = common["v_inj"]
+        band = (v > 1) & (v < v_inj / 4) & (twin["f_steady"] > 0) & (fs > 0)
+        out["steady_agreement"] = float(np.max(np.abs(fs[band] / twin["f_steady"][band] - 1)))
+        tw = cutoff_collapse(
+            [v[ok]] * n,
+            [s["f"][ok] / twin["f_steady"][ok] for s in twin["snapshots"]],
+            [s["t"] for s in twin["snapshots"]],
+            scene.lam,
+        )
+        pairs = [
+            (a["V"], b["V"])
+            for a, b in zip(coll["snapshots"], tw["snapshots"], strict=True)
+            if "V" in a and "V" in b
+        ]
+        out["cutoff_agreement"] = float(max(abs(a / b - 1) for a, b in pairs))
+        out["deterministic_collapse_max_deviation"] = tw.get("collapse_max_deviation")
+    out["wall_seconds"] = res["wall_seconds"] + (twin["wall_seconds"] if twin else 0.0)
     return out
+
+
+# ------------------------------------------------------------ Monte Carlo ----
+def _mc_kernels():
+    """Compile the bin-pair Monte Carlo lazily (numba)."""
+    from numba import njit
+
+    @njit(cache=True)
+    def fen_build(values):
+        n = values.size
+        tree = np.zeros(n + 1)
+        for i in range(n):
+            k = i + 1
+            tree[k] += values[i]
+            parent = k + (k & -k)
+            if parent <= n:
+                tree[parent] += tree[k]
+        return tree
+
+    @njit(cache=True)
+    def fen_add(tree, i, delta):
+        n = tree.size - 1
+        k = i + 1
+        while k <= n:
+            tree[k] += delta
+            k += k & -k
+
+    @njit(cache=True)
+    def fen_find(tree, target):
+        n = tree.size - 1
+        pos, step = 0, 1
+        while step * 2 <= n:
+            step *= 2
+        while step > 0:
+            nxt = pos + step
+            if nxt <= n and tree[nxt] <= target:
+                target -= tree[nxt]
+                pos = nxt
+            step //= 2
+        return min(pos, n - 1)
+
+    @njit(cache=True)
+    def seed(s):
+        np.random.seed(s)
+
+    @njit(cache=True)
+    def run(f, kappa, rowcum, lo, hi, w_lo, kernel, eta, t, t_stop):
+        """Bin-pair events until t_stop; returns (t, events, accepted)."""
+        M = f.size
+        weights = f * kappa
+        tree = fen_build(weights)
+        total = weights.sum()
+        events = 0
+        accepted = 0
+        updates = 0
+        while True:
+            rate = total / eta  # proposals: unordered pairs with prob. ~ K_ab (f_a + f_b)
+            if rate <= 0.0:
+                return t_stop, events, accepted
+            t += -np.log(1.0 - np.random.random()) / rate
+            if t >= t_stop:
+                return t_stop, events, accepted
+            events += 1
+            x = fen_find(tree, np.random.random() * total)  # x ~ f_x kappa_x
+            u = np.random.random() * rowcum[x, M - 1]  # y ~ K_xy
+            y = np.searchsorted(rowcum[x], u, side="right")
+            if y >= M:
+                y = M - 1
+            if np.random.random() < 0.5:
+                a, b = x, y
+            else:
+                a, b = y, x
+            fa, fb = f[a], f[b]
+            big = fa if fa > fb else fb
+            if big <= 0.0 or np.random.random() * (fa + fb) >= big:
+                continue  # accept with max(f_a, f_b) / (f_a + f_b)
+            delta = eta * (fa if fa < fb else fb)  # event rate K max / eta, mass eta min
+            if delta <= 0.0:
+                continue
+            accepted += 1
+            # both particles move (Eq. (rule-1d)): momentum is conserved in every event
+            for src, oth in ((a, b), (b, a)):
+                k = src * M + oth
+                lo_k, hi_k, wl = lo[k], hi[k], w_lo[k]
+                changes = ((src, -delta), (lo_k, delta * wl), (hi_k, delta * (1.0 - wl)))
+                for idx, dm in changes:
+                    f[idx] += dm
+                    fen_add(tree, idx, dm * kappa[idx])
+                    total += dm * kappa[idx]
+            updates += 1
+            if updates >= 100000:
+                tree = fen_build(f * kappa)
+                total = (f * kappa).sum()
+                updates = 0
+
+    return seed, run
+
+
+_KERNELS = None
+
+
+def monte_carlo_step(grid: BinGrid, f: np.ndarray, t: float, t_stop: float, eta: float):
+    """Advance ``f`` (in place) by bin-pair Monte Carlo events from ``t`` to ``t_stop``.
+
+    Pairs of bins are chosen with probability proportional to the collision
+    rate; an event of the pair ``{a, b}`` moves ``eta min(f_a, f_b)`` out of each
+    bin into its target of Eq. (rule-1d) (so mass and momentum are conserved in
+    every event), at rate ``|v_a - v_b|^lam max(f_a, f_b) / eta``: the expected
+    transfer equals ``|v_a - v_b|^lam f_a f_b``, the rate of the deterministic
+    integrator.  Proposals come from ``K_ab (f_a + f_b)`` (a Fenwick tree over
+    ``f_a sum_b K_ab`` and the fixed rows of ``K``), accepted with
+    ``max(f_a, f_b)/(f_a + f_b) >= 1/2``.
+    """
+    global _KERNELS
+    if _KERNELS is None:
+        _KERNELS = _mc_kernels()
+    _, run = _KERNELS
+    if not hasattr(grid, "_rowcum"):
+        grid._rowcum = np.cumsum(grid.kernel, axis=1)
+        grid._kappa = grid.kernel.sum(axis=1)
+    return run(
+        f, grid._kappa, grid._rowcum, grid.lo, grid.hi, grid.w_lo, grid.kernel, eta, t, t_stop
+    )
+
+
+def cooling_run_mc(
+    *,
+    lam: float = 1.0,
+    r: float = 0.0,
+    gamma: float = 1e-3,
+    v_inj: float = 30.0,
+    t_steady: float = 30.0,
+    t_cool: float = 3.0,
+    snapshots: int = 4,
+    per_decade: int = 16,
+    eta: float = 5e-4,
+    seed: int = 1,
+    dt_inj: float = 0.01,
+    top: float = 5.0,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict:
+    """The paper's method: Monte Carlo over bin pairs (grid and protocol as ``cooling_run``)."""
+    global _KERNELS
+    if _KERNELS is None:
+        _KERNELS = _mc_kernels()
+    _KERNELS[0](seed)
+    start = time.perf_counter()
+    p = (1 - r) / 2
+    grid = BinGrid(1e-4, top * v_inj, per_decade, p, lam)
+    f = grid.gaussian(1.0)
+    inj = grid.gaussian(v_inj)
+    mass0, mom0 = f.sum(), float(np.dot(f, grid.v))
+    t, events = 0.0, 0
+    acc, acc_time = np.zeros_like(f), 0.0
+    snap_times = [t_steady + t_cool * (k + 1) / snapshots for k in range(snapshots)]
+    checkpoints = sorted(
+        set(np.round(np.arange(dt_inj, t_steady + 1e-12, dt_inj), 12)) | set(snap_times)
+    )
+    snaps = []
+    for tc in checkpoints:
+        driven = tc <= t_steady + 1e-12
+        t_new, ev, _ = monte_carlo_step(grid, f, t, tc, eta)
+        events += ev
+        if driven:
+            f += gamma * (tc - t) * (inj * f.sum() - f)  # removal and Gaussian re-injection
+        t = t_new
+        if driven and tc >= 0.9 * t_steady:
+            acc += f * dt_inj
+            acc_time += dt_inj
+        if any(abs(tc - s) < 1e-9 for s in snap_times):
+            snaps.append({"t": tc - t_steady, "f": f.copy()})
+            if progress:
+                progress(len(snaps), len(snap_times))
+    return {
+        "v": grid.v,
+        "f_steady": acc / acc_time,
+        "snapshots": snaps,
+        "events": events,
+        "mass_error": abs(f.sum() - mass0) / mass0,
+        "momentum": float(np.dot(f, grid.v)) - mom0,
+        "wall_seconds": time.perf_counter() - start,
+    }

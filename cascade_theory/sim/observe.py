@@ -217,8 +217,9 @@ def log_histogram(speeds: np.ndarray, edges: np.ndarray) -> np.ndarray:
 def cutoff_collapse(vs, ratios, times, lam: float) -> dict:
     """Collapse of snapshots ``f(v, t)/f_s(v)`` onto the exact ``phi(v/V(t))`` (Sec. VII).
 
-    ``V(t)`` is measured from each snapshot as the speed where the ratio first
-    crosses 1/2 (log-linear interpolation), divided by the ``x`` where
+    ``V(t)`` is measured from each snapshot as the speed where the ratio last
+    crosses 1/2 downwards (log-linear interpolation; the last crossing is immune
+    to noise in the nearly empty core bins), divided by the ``x`` where
     ``phi = 1/2``; the deviation is the largest ``|ratio - phi(v/V)|`` where
     ``0.05 <= phi <= 0.95``.  The tail rate is the slope of ``-ln(ratio)``
     against ``(v/V)^lam`` where the ratio lies in ``(1e-8, 0.05)``, pooled over
@@ -235,7 +236,7 @@ def cutoff_collapse(vs, ratios, times, lam: float) -> dict:
         snap = {"t": float(t), "v": vv.tolist(), "ratio": rr.tolist()}
         cross = np.nonzero((rr[:-1] >= 0.5) & (rr[1:] < 0.5))[0]
         if cross.size:
-            i = cross[0]
+            i = cross[-1]
             frac = (rr[i] - 0.5) / (rr[i] - rr[i + 1])
             v_half = math.exp(math.log(vv[i]) + frac * math.log(vv[i + 1] / vv[i]))
             Vt = v_half / x_half

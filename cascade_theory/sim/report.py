@@ -28,7 +28,7 @@ VALIDATION_SCENES = [
 QUICK_SCENES = ["cascade-3d-hard-spheres-quick", "driven-2d-maxwell-quick"]
 SCALING_SCENES = ["scaling-gamma-1d-maxwell", "scaling-gamma-2d-hard-spheres"]
 COOLING_SCENES = ["cooling-cascade-hard-spheres", "cooling-cascade-lam-half"]
-BINS_SCENES = ["cooling-1d-hard-spheres"]
+BINS_SCENES = ["cooling-1d-hard-spheres", "cooling-1d-hard-spheres-deterministic"]
 
 
 def plot_bins(result: dict, folder: Path) -> list[Path]:
@@ -343,17 +343,28 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
                 f"{res.get('tail_rate', float('nan')):.3f} ({res.get('tail_rate_theory', 0):.3f}) |"
             )
             plot_collapse(res, figures / f"{name}.png")
+        agreement = []
         for name in BINS_SCENES:
             res = simulate(name)
             extra.append({k: v for k, v in res.items() if k not in ("snapshots", "steady")})
             fit = res["cutoff_fit"]
+            label = "bins, Monte Carlo" if res.get("method") == "monte-carlo" else "bins"
+            if "steady_agreement" in res:
+                agreement.append(
+                    f"{name}: the Monte Carlo steady state agrees with the deterministic "
+                    f"integrator on the same grid to {100 * res['steady_agreement']:.1f}% over "
+                    f"1 < v < V_inj/4, V(t) to {100 * res['cutoff_agreement']:.1f}%; the "
+                    f"deterministic twin's collapse deviation is "
+                    f"{res['deterministic_collapse_max_deviation']:.4f}."
+                )
             lines.append(
-                f"| {name} (nonlinear, bins) | 1 | {res['collapse_max_deviation']:.4f} | "
+                f"| {name} (nonlinear, {label}) | 1 | {res['collapse_max_deviation']:.4f} | "
                 f"{fit['b']:.4f} +- {fit['b_err']:.4f} (-1) | c = {fit['c']:.4f} +- "
                 f"{fit['c_err']:.4f} ({fit['c_theory']:g}) | {res['tail_rate']:.3f} (2.000) |"
             )
             plot_bins(res, figures)
         lines.append("")
+        lines += [*agreement, ""]
         for name in COOLING_SCENES:
             lines.append(f"![{name}](figures/validation/{name}.png)")
             lines.append("")

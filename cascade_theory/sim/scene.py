@@ -44,6 +44,8 @@ DEFAULTS: dict = {
         "batches": 20,  # independent batches (cascade) or time blocks (gas)
         "v_min": 1e-8,  # cascade: lines stop below v_min * source
         "source": 1.0,  # cascade: source speed V
+        "method": "deterministic",  # bins: "deterministic" or "monte-carlo"
+        "eta": 5e-4,  # bins, monte-carlo: share of the smaller bin moved per event
     },
     "effects": {},
     "observe": {
@@ -78,6 +80,8 @@ class Scene:
     batches: int
     v_min: float
     source: float
+    method: str = "deterministic"
+    eta: float = 5e-4
     injection: dict | None = None
     switch_off: dict | None = None
     observe: dict = field(default_factory=dict)
@@ -102,6 +106,8 @@ class Scene:
                     "batches",
                     "v_min",
                     "source",
+                    "method",
+                    "eta",
                 )
             },
             "effects": {},
@@ -181,6 +187,9 @@ def scene_from_dict(data: dict) -> Scene:
     _number(sc["batches"], "scene.batches", 2, 10000, integer=True)
     _number(sc["v_min"], "scene.v_min", 0, 0.1, lo_open=True)
     _number(sc["source"], "scene.source", 0, 1e12, lo_open=True)
+    if sc["method"] not in ("deterministic", "monte-carlo"):
+        raise ParameterError("scene.method", sc["method"], "deterministic or monte-carlo")
+    _number(sc["eta"], "scene.eta", 0, 0.5, lo_open=True)
 
     effects = data.get("effects", {})
     _unknown(effects, ("injection", "switch_off"), "effects")
@@ -246,6 +255,8 @@ def scene_from_dict(data: dict) -> Scene:
         sc["batches"],
         float(sc["v_min"]),
         float(sc["source"]),
+        sc["method"],
+        float(sc["eta"]),
         injection,
         switch_off,
         observe,
