@@ -82,6 +82,13 @@ class BinGrid:
         return mass / mass.sum()
 
 
+def _setup(lam: float, p: float, v_inj: float, per_decade: int, top: float):
+    """Grid, initial Gaussian (sd 1), injection Gaussian (sd v_inj), initial mass and momentum."""
+    grid = BinGrid(1e-4, top * v_inj, per_decade, p, lam)
+    f = grid.gaussian(1.0)
+    return grid, f, grid.gaussian(v_inj), f.sum(), float(np.dot(f, grid.v))
+
+
 def cooling_run(
     *,
     lam: float = 1.0,
@@ -106,10 +113,7 @@ def cooling_run(
     """
     start = time.perf_counter()
     p = (1 - r) / 2
-    grid = BinGrid(1e-4, top * v_inj, per_decade, p, lam)
-    f = grid.gaussian(1.0)
-    inj = grid.gaussian(v_inj)
-    mass0, mom0 = f.sum(), float(np.dot(f, grid.v))
+    grid, f, inj, mass0, mom0 = _setup(lam, p, v_inj, per_decade, top)
     lam_max = grid.kernel.max()
     t, steps = 0.0, 0
     acc_steady, acc_time = np.zeros_like(f), 0.0
@@ -278,39 +282,9 @@ def _mc_kernels():
     """Compile the bin-pair Monte Carlo lazily (numba)."""
     from numba import njit
 
-    @njit(cache=True)
-    def fen_build(values):
-        n = values.size
-        tree = np.zeros(n + 1)
-        for i in range(n):
-            k = i + 1
-            tree[k] += values[i]
-            parent = k + (k & -k)
-            if parent <= n:
-                tree[parent] += tree[k]
-        return tree
-
-    @njit(cache=True)
-    def fen_add(tree, i, delta):
-        n = tree.size - 1
-        k = i + 1
-        while k <= n:
-            tree[k] += delta
-            k += k & -k
-
-    @njit(cache=True)
-    def fen_find(tree, target):
-        n = tree.size - 1
-        pos, step = 0, 1
-        while step * 2 <= n:
-            step *= 2
-        while step > 0:
-            nxt = pos + step
-            if nxt <= n and tree[nxt] <= target:
-                target -= tree[nxt]
-                pos = nxt
-            step //= 2
-        return min(pos, n - 1)
+    from .fenwick import _fenwick_add as fen_add
+    from .fenwick import _fenwick_build as fen_build
+    from .fenwick import _fenwick_find as fen_find
 
     @njit(cache=True)
     def seed(s):
@@ -419,10 +393,7 @@ def cooling_run_mc(
     _KERNELS[0](seed)
     start = time.perf_counter()
     p = (1 - r) / 2
-    grid = BinGrid(1e-4, top * v_inj, per_decade, p, lam)
-    f = grid.gaussian(1.0)
-    inj = grid.gaussian(v_inj)
-    mass0, mom0 = f.sum(), float(np.dot(f, grid.v))
+    grid, f, inj, mass0, mom0 = _setup(lam, p, v_inj, per_decade, top)
     t, events = 0.0, 0
     acc, acc_time = np.zeros_like(f), 0.0
     snap_times = [t_steady + t_cool * (k + 1) / snapshots for k in range(snapshots)]

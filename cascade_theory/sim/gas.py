@@ -36,51 +36,14 @@ import math
 import numpy as np
 from numba import njit
 
+from .fenwick import _fenwick_add, _fenwick_build, _fenwick_find, tree_total
+
 __all__ = ["GasState", "plain_rejection_rate", "run_gas_until"]
 
 
 @njit(cache=True)
 def _seed(seed):
     np.random.seed(seed)
-
-
-@njit(cache=True)
-def _fenwick_build(values):
-    n = values.size
-    tree = np.zeros(n + 1)
-    for i in range(n):
-        k = i + 1
-        tree[k] += values[i]
-        parent = k + (k & -k)
-        if parent <= n:
-            tree[parent] += tree[k]
-    return tree
-
-
-@njit(cache=True)
-def _fenwick_add(tree, i, delta):
-    n = tree.size - 1
-    k = i + 1
-    while k <= n:
-        tree[k] += delta
-        k += k & -k
-
-
-@njit(cache=True)
-def _fenwick_find(tree, target):
-    """Smallest index i with prefix sum (0..i) > target."""
-    n = tree.size - 1
-    pos = 0
-    step = 1
-    while step * 2 <= n:
-        step *= 2
-    while step > 0:
-        nxt = pos + step
-        if nxt <= n and tree[nxt] <= target:
-            target -= tree[nxt]
-            pos = nxt
-        step //= 2
-    return min(pos, n - 1)
 
 
 @njit(cache=True)
@@ -233,17 +196,6 @@ def _run(u, m, tree, lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until,
                 tree[:] = _fenwick_build(m)
                 total = tree_total(tree)
                 updates = 0
-
-
-@njit(cache=True)
-def tree_total(tree):
-    n = tree.size - 1
-    total = 0.0
-    k = n
-    while k > 0:
-        total += tree[k]
-        k -= k & -k
-    return total
 
 
 @njit(cache=True)

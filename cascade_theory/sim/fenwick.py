@@ -1,0 +1,64 @@
+"""Fenwick (binary indexed) trees in numba: dynamic weighted sampling for the Monte Carlo codes.
+
+Used by the gas DSMC (particles drawn with probability proportional to
+``|u|^lam``) and by the bin-pair Monte Carlo (bins drawn proportional to
+``f_a sum_b K_ab``): ``O(log n)`` per draw and per update.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = ["_fenwick_add", "_fenwick_build", "_fenwick_find", "tree_total"]
+
+
+@njit(cache=True)
+def _fenwick_build(values):
+    n = values.size
+    tree = np.zeros(n + 1)
+    for i in range(n):
+        k = i + 1
+        tree[k] += values[i]
+        parent = k + (k & -k)
+        if parent <= n:
+            tree[parent] += tree[k]
+    return tree
+
+
+@njit(cache=True)
+def _fenwick_add(tree, i, delta):
+    n = tree.size - 1
+    k = i + 1
+    while k <= n:
+        tree[k] += delta
+        k += k & -k
+
+
+@njit(cache=True)
+def _fenwick_find(tree, target):
+    """Smallest index i with prefix sum (0..i) > target."""
+    n = tree.size - 1
+    pos = 0
+    step = 1
+    while step * 2 <= n:
+        step *= 2
+    while step > 0:
+        nxt = pos + step
+        if nxt <= n and tree[nxt] <= target:
+            target -= tree[nxt]
+            pos = nxt
+        step //= 2
+    return min(pos, n - 1)
+
+
+@njit(cache=True)
+def tree_total(tree):
+    """Sum of all weights in the tree."""
+    n = tree.size - 1
+    total = 0.0
+    k = n
+    while k > 0:
+        total += tree[k]
+        k -= k & -k
+    return total
