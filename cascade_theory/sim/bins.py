@@ -59,6 +59,8 @@ class BinGrid:
         kernel = np.abs(va - vb) ** lam
         np.fill_diagonal(kernel, 0.0)
         self.kernel = kernel
+        self.kappa = kernel.sum(axis=1)  # total rate weight of each bin (Monte Carlo proposals)
+        self.rowcum = np.cumsum(kernel, axis=1)
 
     def rates(self, f: np.ndarray) -> np.ndarray:
         """Ordered pair rates ``|v_a - v_b|^lam f_a f_b``."""
@@ -291,7 +293,7 @@ def _mc_kernels():
         np.random.seed(s)
 
     @njit(cache=True)
-    def run(f, kappa, rowcum, lo, hi, w_lo, kernel, eta, t, t_stop):
+    def run(f, kappa, rowcum, lo, hi, w_lo, eta, t, t_stop):
         """Bin-pair events until t_stop; returns (t, events, accepted)."""
         M = f.size
         weights = f * kappa
@@ -362,12 +364,7 @@ def monte_carlo_step(grid: BinGrid, f: np.ndarray, t: float, t_stop: float, eta:
     if _KERNELS is None:
         _KERNELS = _mc_kernels()
     _, run = _KERNELS
-    if not hasattr(grid, "_rowcum"):
-        grid._rowcum = np.cumsum(grid.kernel, axis=1)
-        grid._kappa = grid.kernel.sum(axis=1)
-    return run(
-        f, grid._kappa, grid._rowcum, grid.lo, grid.hi, grid.w_lo, grid.kernel, eta, t, t_stop
-    )
+    return run(f, grid.kappa, grid.rowcum, grid.lo, grid.hi, grid.w_lo, eta, t, t_stop)
 
 
 def cooling_run_mc(
