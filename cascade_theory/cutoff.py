@@ -43,7 +43,7 @@ from fractions import Fraction
 import mpmath
 
 from .params import ParameterError, check_digits, exact
-from .precision import VerificationError, to_mpf
+from .precision import VerificationError, at_two_precisions, to_mpf
 
 __all__ = [
     "SeriesResult",
@@ -131,16 +131,7 @@ def _log_qq_inf(t):
 
 
 def _two_precisions(fn, digits: int, name: str, extra: int = 0) -> mpmath.mpf:
-    a = fn(digits + GUARD + extra)
-    b = fn(digits + 2 * GUARD + extra)
-    with mpmath.workdps(digits + 2 * GUARD + extra):
-        if a != b and abs(a - b) > abs(b) * mpmath.mpf(10) ** (-digits - 2):
-            raise VerificationError(
-                f"{name}: the values at {digits + GUARD + extra} and "
-                f"{digits + 2 * GUARD + extra} digits differ by {mpmath.nstr(abs(a - b), 5)}"
-            )
-    with mpmath.workdps(digits + 3):
-        return +b
+    return at_two_precisions(fn, digits, name, guard=GUARD, extra=extra, relative=True)
 
 
 def qq_infinity(lam: object, *, digits: int = 30) -> mpmath.mpf:

@@ -46,7 +46,14 @@ import mpmath
 
 from .collision import alpha, beta
 from .params import ParameterError, Params, check_digits, exact
-from .precision import VerificationError, arb_workdps, fraction_digits, to_arb, to_mpf
+from .precision import (
+    VerificationError,
+    arb_workdps,
+    at_two_precisions,
+    fraction_digits,
+    to_arb,
+    to_mpf,
+)
 
 __all__ = [
     "Enclosure",
@@ -412,17 +419,7 @@ def root_function_quad(sigma: object, d: object, lam: object, r: object, *, digi
 
 def _two_precisions(fn, digits: int, name: str) -> mpmath.mpf:
     """Evaluate ``fn(dps)`` at two precisions; return it if they agree to ``digits``."""
-    a = fn(digits + GUARD)
-    b = fn(digits + 2 * GUARD)
-    with mpmath.workdps(digits + 2 * GUARD):
-        scale = max(abs(b), mpmath.mpf(1))
-        if abs(a - b) > scale * mpmath.mpf(10) ** (-digits - 1):
-            raise VerificationError(
-                f"{name}: values at {digits + GUARD} and {digits + 2 * GUARD} digits "
-                f"differ by {mpmath.nstr(abs(a - b), 5)}"
-            )
-    with mpmath.workdps(digits + 3):
-        return +b
+    return at_two_precisions(fn, digits, name, guard=GUARD)
 
 
 def sigma_bounds(d: object, lam: object) -> tuple[Fraction, Fraction]:

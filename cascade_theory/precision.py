@@ -20,6 +20,7 @@ import mpmath
 __all__ = [
     "VerificationError",
     "arb_workdps",
+    "at_two_precisions",
     "decimal_outward",
     "fraction_digits",
     "to_arb",
@@ -128,3 +129,38 @@ def decimal_outward(x: mpmath.mpf, digits: int, direction: str) -> str:
     ctx = decimal.Context(prec=digits, rounding=rounding, Emax=10**9, Emin=-(10**9))
     result = ctx.divide(decimal.Decimal(value.numerator), decimal.Decimal(value.denominator))
     return format(result, "f") if abs(result.adjusted()) < 30 else str(result)
+
+
+def at_two_precisions(
+    fn, digits: int, name: str, *, guard: int = 10, extra: int = 0, relative: bool = False
+) -> mpmath.mpf:
+    """Evaluate ``fn(dps)`` at two precisions; return the second if they agree, else raise.
+
+    The precisions are ``digits + guard + extra`` and ``guard`` digits more; a
+    disagreement raises :class:`VerificationError`.
+
+    The test is absolute below 1 and relative above (``|a - b| <= max(|b|, 1)
+    10^-(digits+1)``), or, with ``relative``, relative everywhere
+    (``|a - b| <= |b| 10^-(digits+2)``) for values that may be arbitrarily small.
+
+    Examples
+    --------
+    >>> def third(dps):
+    ...     with mpmath.workdps(dps):
+    ...         return mpmath.mpf(1) / 3
+    >>> print(mpmath.nstr(at_two_precisions(third, 10, "third"), 10))
+    0.3333333333
+    """
+    lo, hi = digits + guard + extra, digits + 2 * guard + extra
+    a, b = fn(lo), fn(hi)
+    with mpmath.workdps(hi):
+        if relative:
+            bad = a != b and abs(a - b) > abs(b) * mpmath.mpf(10) ** (-digits - 2)
+        else:
+            bad = abs(a - b) > max(abs(b), mpmath.mpf(1)) * mpmath.mpf(10) ** (-digits - 1)
+        if bad:
+            raise VerificationError(
+                f"{name}: the values at {lo} and {hi} digits differ by {mpmath.nstr(abs(a - b), 5)}"
+            )
+    with mpmath.workdps(digits + 3):
+        return +b

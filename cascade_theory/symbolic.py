@@ -162,7 +162,7 @@ def nonnegative_on_box(expr, variables=None):
                 return False, factored, []
             sign = -sign
         zero_set.append(_tidy_zero(base, variables))
-    return sign > 0, factored, [z for z in _dedupe(zero_set)]
+    return sign > 0, factored, list(dict.fromkeys(zero_set))  # unique, in order
 
 
 def _tidy_zero(base, variables) -> str:
@@ -173,14 +173,6 @@ def _tidy_zero(base, variables) -> str:
         if len(roots) == 1:
             return f"{free[0]} = {roots[0]}"
     return f"{base} = 0"
-
-
-def _dedupe(items):
-    seen = []
-    for x in items:
-        if x not in seen:
-            seen.append(x)
-    return seen
 
 
 def _zero_names(zero_set: list[str]) -> list[str]:
