@@ -244,3 +244,55 @@ def test_scene_method_keys():
 
     with pytest.raises(ParameterError, match=r"scene\.method"):
         scene_from_dict({"scene": {"model": "bins", "d": 1, "method": "exact"}})
+
+
+def _pair_sum(u, power):
+    """sum over pairs i < j of |u_i - u_j|^power (exact, O(N^2))."""
+    total = 0.0
+    for i in range(len(u) - 1):
+        total += float(np.sum(np.linalg.norm(u[i + 1 :] - u[i], axis=1) ** power))
+    return total
+
+
+def _sphere_moment(d, a):
+    """<|n_1|^a> on the unit sphere: Gamma(d/2) Gamma((a+1)/2) / (sqrt(pi) Gamma((d+a)/2))."""
+    from math import exp, lgamma, log, pi
+
+    return exp(lgamma(d / 2) + lgamma((a + 1) / 2) - 0.5 * log(pi) - lgamma((d + a) / 2))
+
+
+@pytest.mark.parametrize(
+    ("d", "lam"), [(1, 1.0), (2, 1.0), (3, 1.0), (2, 0.5), (3, 0.0), (4, 1.0)]
+)
+def test_collision_and_dissipation_rates_equal_the_exact_pair_sums(d, lam):
+    """The class sampler (and the |g.n|-weighted normal for hard spheres) is exact.
+
+    A nearly elastic gas (r = 1 - 2e-6) at a Maxwellian is stationary, so the accepted
+    collisions in time T are Poisson with mean T (1/N) sum_{i<j} <|g.n|^lam>_n, and the
+    dissipated energy has mean T p(1-p) (1/N) sum_{i<j} <|g.n|^(lam+2)>_n; both pair
+    sums are computed exactly at the start and the end.  A sampler with the wrong
+    angular law changes the second (E cos^2 is 2/3 under cos weighting in 2D, 1/2
+    uniform) and a wrong bound changes the first.
+    """
+    n = 1500
+    s = GasState(n, d, lam, 1 - 2e-6, seed=11)
+    u = np.random.default_rng(5).normal(size=(n, d))
+    s.set_velocities(u - u.mean(axis=0))
+    p = s.p
+
+    def rates(v):
+        rate = _sphere_moment(d, lam) * _pair_sum(v, lam) / n
+        loss = p * (1 - p) * _sphere_moment(d, lam + 2) * _pair_sum(v, lam + 2) / n
+        loss2 = (p * (1 - p)) ** 2 * _sphere_moment(d, lam + 4) * _pair_sum(v, lam + 4) / n
+        return rate, loss, loss2
+
+    before = rates(s.u.copy())
+    T = 30000 / before[0]  # about 3e4 collisions
+    run_gas_until(s, T, None, 0.0)
+    after = rates(s.u.copy())
+    rate, loss, loss2 = ((a + b) / 2 for a, b in zip(before, after, strict=True))
+    assert abs(before[0] / after[0] - 1) < 0.01  # stationary, as assumed
+    k = s.collisions
+    assert abs(k - rate * T) < 4.5 * np.sqrt(rate * T)  # Poisson count
+    dissipated = s.acc[0]
+    assert abs(dissipated - loss * T) < 4.5 * np.sqrt(loss2 * T)  # compound Poisson

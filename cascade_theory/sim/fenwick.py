@@ -1,8 +1,9 @@
-"""Fenwick (binary indexed) trees in numba: dynamic weighted sampling for the Monte Carlo codes.
+"""Fenwick (binary indexed) trees in numba: dynamic weighted sampling for the bin Monte Carlo.
 
-Used by the gas DSMC (particles drawn with probability proportional to
-``|u|^lam``) and by the bin-pair Monte Carlo (bins drawn proportional to
-``f_a sum_b K_ab``): ``O(log n)`` per draw and per update.
+The bin-pair Monte Carlo draws bins proportional to ``f_a sum_b K_ab``:
+``O(log n)`` per draw and per update.  (The gas DSMC uses speed classes
+instead, see :mod:`cascade_theory.sim.gas`: there the weights change at every
+collision and the tree's updates dominated.)
 """
 
 from __future__ import annotations

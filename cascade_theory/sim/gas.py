@@ -5,20 +5,35 @@ collides at rate ``(1/N) <|(u_i - u_j).n|^lam>_n`` with ``n`` uniform on the
 sphere, and a collision applies Eq. (rule) to both particles (momentum
 conserved to round-off, energy ``p(1-p) ((u_i - u_j).n)^2`` dissipated).
 
-Majorant
---------
+Majorant: speed classes (composition-rejection)
+-----------------------------------------------
 Plain acceptance-rejection bounds every pair by the largest relative speed,
-and once the tail reaches ``V >> v0`` almost every trial is rejected.  Here
-the bound is per pair: for ``0 < lam <= 1``,
-``|g.n|^lam <= |g|^lam <= (|u_i| + |u_j|)^lam <= |u_i|^lam + |u_j|^lam``
-(subadditivity of ``x^lam``).  Proposing ``i`` with probability proportional
-to ``m_i = |u_i|^lam`` (a Fenwick tree, ``O(log N)`` per draw and update) and
-``j`` uniformly gives pairs with probability proportional to ``m_i + m_j``;
-accepting with ``|g.n|^lam/(m_i + m_j)`` is exact.  The acceptance stays near
-``<|cos|^lam>`` when one particle is fast, whatever its speed.  For Maxwell
-molecules (``lam = 0``) every uniform pair is accepted.
+and once the tail reaches ``V >> v0`` almost every trial is rejected (0.4% of
+trials are accepted in the 2D hard-sphere benchmark).  Here the bound is per
+pair: for ``0 < lam <= 1``,
+``|g.n|^lam <= |g|^lam <= (|u_i| + |u_j|)^lam <= m_i + m_j``, ``m = |u|^lam``
+(subadditivity of ``x^lam``).  Each particle sits in a speed class: class 0
+holds ``m <= b``, class ``k >= 1`` holds ``b 2^((k-1)/4) < m <= B_k = b 2^(k/4)``
+(quarter octaves, 128 classes; ``b`` is re-chosen from the mean weight every
+``4N`` collisions and whenever a weight would leave the top class).  Proposing
+``i`` with probability proportional to its class bound ``B_i`` (the class by two
+short scans, over 16 group totals and the 8 classes of the group, then a
+uniform member) and ``j``
+uniformly gives pairs with probability proportional to ``B_i + B_j``; accepting
+with ``|g.n|^lam/(B_i + B_j)`` is exact, at a cost independent of ``N``.
 
-Injection (only if the scene asks), at rate ``gamma`` per particle:
+For hard spheres (``lam = 1``) in ``d <= 3`` the normal is not drawn uniformly
+and then thinned by ``|g.n|``: it is drawn directly from the density
+``|g.n| / (c_1 |g|)`` (2D: ``sin`` of the angle to ``g`` uniform; 3D:
+``cos^2`` uniform), the bound becomes ``c_1 (B_i + B_j)`` with
+``c_1 = <|n_1|>`` and the pair is accepted with ``|g|/(B_i + B_j)``.  The
+acceptance is 0.70 in the 2D benchmark (0.49 with the uniform normal).  The
+particles are stored physically sorted by class (they are exchangeable), so a
+draw touches one row of memory; a class change is one row swap per class
+boundary crossed.  For Maxwell molecules (``lam = 0``) every uniform pair is
+accepted and there are no classes.
+
+Injection (only if the scene asks), a Poisson clock of rate ``gamma N``:
 ``lottery`` (the energy-loss counter is awarded, the paper's protocol) or
 ``maxwellian`` (an energy ``T chi^2_d / 2``).  The paper gives the award to one
 random particle; here it goes to a random *pair*, kicked apart along a random
@@ -36,9 +51,12 @@ import math
 import numpy as np
 from numba import njit
 
-from .fenwick import _fenwick_add, _fenwick_build, _fenwick_find, tree_total
-
 __all__ = ["GasState", "plain_rejection_rate", "run_gas_until"]
+
+QCLS = 4  # classes per octave of m = |u|^lam
+KCLS = 128  # number of classes
+PER_GROUP = 8  # classes per group of the two-level sampler
+GROUPS = KCLS // PER_GROUP
 
 
 @njit(cache=True)
@@ -46,7 +64,14 @@ def _seed(seed):
     np.random.seed(seed)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _exponential(rate):
+    if rate <= 0.0:
+        return math.inf
+    return -math.log(1.0 - np.random.random()) / rate
+
+
+@njit(cache=True, inline="always")
 def _unit_vector(d, out):
     if d == 1:
         out[0] = 1.0 if np.random.random() < 0.5 else -1.0
@@ -73,76 +98,255 @@ def _unit_vector(d, out):
         out[k] /= norm
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _partner(n, i):
-    """A particle index uniform among the n - 1 others than i."""
-    j = np.random.randint(n - 1)
+    """A row uniform among the n - 1 others than i."""
+    j = int(np.random.random() * (n - 1))
     return j + 1 if j >= i else j
 
 
-@njit(cache=True)
-def _normal_relative(u, i, j, nvec):
+@njit(cache=True, inline="always")
+def _normal_relative(x, d, i, j, nvec):
     """(u_i - u_j).n for a fresh uniform unit vector n (stored in nvec)."""
-    _unit_vector(u.shape[1], nvec)
+    _unit_vector(d, nvec)
     gn = 0.0
-    for c in range(u.shape[1]):
-        gn += (u[i, c] - u[j, c]) * nvec[c]
+    for c in range(d):
+        gn += (x[i, c] - x[j, c]) * nvec[c]
     return gn
 
 
-@njit(cache=True)
-def _speed_pow(u, i, lam):
+@njit(cache=True, inline="always")
+def _normal_weighted(x, d, i, j, nvec, g):
+    """Hard spheres, d <= 3: n drawn with density proportional to |g.n|; returns (g.n, |g|)."""
+    gg = 0.0
+    for c in range(d):
+        g[c] = x[i, c] - x[j, c]
+        gg += g[c] * g[c]
+    gabs = math.sqrt(gg)
+    if d == 1 or gabs == 0.0:
+        nvec[0] = 1.0
+        for c in range(1, d):
+            nvec[c] = 0.0
+        return g[0], gabs
+    for c in range(d):
+        g[c] /= gabs
+    if d == 2:  # angle to g with density cos(theta)/2 on (-pi/2, pi/2): sin(theta) uniform
+        s = 2.0 * np.random.random() - 1.0
+        co = math.sqrt(1.0 - s * s)
+        nvec[0] = co * g[0] - s * g[1]
+        nvec[1] = co * g[1] + s * g[0]
+        return gabs * co, gabs
+    # d == 3: cos(theta) = sqrt(U) has density 2 cos(theta) on the hemisphere around g
+    co = math.sqrt(np.random.random())
+    si = math.sqrt(1.0 - co * co)
+    phi = 2.0 * math.pi * np.random.random()
+    a0, a1 = (1.0, 0.0) if abs(g[0]) < 0.6 else (0.0, 1.0)  # an axis not along g
+    e10, e11, e12 = -g[2] * a1, g[2] * a0, g[0] * a1 - g[1] * a0  # g x a, then normalised
+    norm = math.sqrt(e10 * e10 + e11 * e11 + e12 * e12)
+    e10, e11, e12 = e10 / norm, e11 / norm, e12 / norm
+    e20 = g[1] * e12 - g[2] * e11  # g x e1
+    e21 = g[2] * e10 - g[0] * e12
+    e22 = g[0] * e11 - g[1] * e10
+    cp, sp = si * math.cos(phi), si * math.sin(phi)
+    nvec[0] = co * g[0] + cp * e10 + sp * e20
+    nvec[1] = co * g[1] + cp * e11 + sp * e21
+    nvec[2] = co * g[2] + cp * e12 + sp * e22
+    return gabs * co, gabs
+
+
+@njit(cache=True, inline="always")
+def _speed_pow(x, d, i, lam):
     s = 0.0
-    for k in range(u.shape[1]):
-        s += u[i, k] * u[i, k]
+    for k in range(d):
+        s += x[i, k] * x[i, k]
     if lam == 1.0:
         return math.sqrt(s)
     return s ** (lam / 2)
 
 
 @njit(cache=True)
-def _kick(u, i, j, energy, nvec):
+def _kick(x, d, i, j, energy, nvec):
     """Add kinetic energy ``energy`` to the pair (i, j), conserving momentum exactly.
 
     Particle i gets ``+delta e`` and j gets ``-delta e`` along a random unit vector
     e; ``delta^2 + delta (u_i - u_j).e = energy`` fixes ``delta >= 0``.
     """
-    d = u.shape[1]
     _unit_vector(d, nvec)
     c = 0.0
     for k in range(d):
-        c += (u[i, k] - u[j, k]) * nvec[k]
+        c += (x[i, k] - x[j, k]) * nvec[k]
     delta = 0.5 * (-c + math.sqrt(c * c + 4.0 * energy))
     for k in range(d):
-        u[i, k] += delta * nvec[k]
-        u[j, k] -= delta * nvec[k]
+        x[i, k] += delta * nvec[k]
+        x[j, k] -= delta * nvec[k]
+
+
+@njit(cache=True, inline="always")
+def _class_index(w, bounds):
+    if w <= bounds[0]:
+        return 0
+    k = max(math.floor(QCLS * math.log2(w / bounds[0])) + 1, 1)
+    while k < KCLS and w > bounds[k]:  # guard the rounding of log2 at a class edge
+        k += 1
+    while k > 1 and w <= bounds[k - 1]:
+        k -= 1
+    return k
 
 
 @njit(cache=True)
-def _run(u, m, tree, lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until, acc):
+def _rebase(x, d, bounds, start, weight, group):
+    """Re-choose the class scale, sort the rows of x by class; returns the total of the bounds.
+
+    Row layout: the d velocity components, then m = |u|^lam, then the class index.
+    The scale b is a power of two 2^12 below the mean weight, raised if needed so
+    that the largest weight fits in the top class.  The sort is stable.
+    """
+    n = x.shape[0]
+    mean = 0.0
+    top = 0.0
+    for i in range(n):
+        mean += x[i, d]
+        top = max(top, x[i, d])
+    mean /= n
+    b = 2.0 ** (math.floor(math.log2(mean)) - 12) if mean > 0.0 else 1.0
+    if top > 0.0:
+        b = max(b, 2.0 ** (math.ceil(math.log2(top)) - (KCLS - 2) / QCLS))
+    bounds[0] = b
+    for k in range(1, KCLS):
+        bounds[k] = b * 2.0 ** (k / QCLS)
+    count = np.zeros(KCLS, np.int64)
+    cls = np.empty(n, np.int64)
+    for i in range(n):
+        cls[i] = _class_index(x[i, d], bounds)
+        count[cls[i]] += 1
+    start[0] = 0
+    for k in range(KCLS):
+        start[k + 1] = start[k] + count[k]
+    cursor = start[:KCLS].copy()
+    old = x.copy()
+    for i in range(n):
+        r = cursor[cls[i]]
+        cursor[cls[i]] += 1
+        for c in range(d + 1):
+            x[r, c] = old[i, c]
+        x[r, d + 1] = cls[i]
+    weight[:] = count * bounds
+    total = 0.0
+    for h in range(GROUPS):
+        group[h] = weight[h * PER_GROUP : (h + 1) * PER_GROUP].sum()
+        total += group[h]
+    return total
+
+
+@njit(cache=True, inline="always")
+def _swap_rows(x, a, b):
+    for c in range(x.shape[1]):
+        x[a, c], x[b, c] = x[b, c], x[a, c]
+
+
+@njit(cache=True, inline="always")
+def _reclass(x, d, r, track, bounds, start, weight, group):
+    """Move row r to the class of its weight x[r, d]; returns (new r, new track, bound change).
+
+    One row swap per class boundary crossed; ``track`` is another row whose new
+    position the caller needs.  The change is nan if the weight is above the top
+    class (the caller rebases).
+    """
+    w = x[r, d]
+    k = int(x[r, d + 1])
+    if w <= bounds[k] and (k == 0 or w > bounds[k - 1]):
+        return r, track, 0.0
+    k2 = _class_index(w, bounds)
+    if k2 >= KCLS:
+        return r, track, math.nan
+    delta = bounds[k2] - bounds[k]
+    weight[k] -= bounds[k]
+    weight[k2] += bounds[k2]
+    group[k // PER_GROUP] -= bounds[k]
+    group[k2 // PER_GROUP] += bounds[k2]
+    while k < k2:  # to the end of segment k, which then becomes the head of k + 1
+        t = start[k + 1] - 1
+        _swap_rows(x, r, t)
+        if track == t:
+            track = r
+        r = t
+        start[k + 1] -= 1
+        k += 1
+    while k > k2:  # to the head of segment k, which then becomes the end of k - 1
+        t = start[k]
+        _swap_rows(x, r, t)
+        if track == t:
+            track = r
+        r = t
+        start[k] += 1
+        k -= 1
+    x[r, d + 1] = k2
+    return r, track, delta
+
+
+@njit(cache=True, inline="always")
+def _draw_by_class(start, weight, group, total):
+    """A row with probability proportional to its class bound.
+
+    Two linear scans: over the GROUPS group totals, then over the classes of the
+    chosen group (a Fenwick tree over 128 leaves costs more, in its updates).
+    """
+    target = np.random.random() * total
+    g = GROUPS - 1
+    for h in range(GROUPS):
+        if target < group[h]:
+            g = h
+            break
+        target -= group[h]
+    k = (g + 1) * PER_GROUP - 1
+    for c in range(g * PER_GROUP, (g + 1) * PER_GROUP):
+        if target < weight[c]:
+            k = c
+            break
+        target -= weight[c]
+    while start[k + 1] == start[k]:  # an empty class hit through round-off: next one down
+        k = k - 1 if k > 0 else KCLS - 1
+    return start[k] + int(np.random.random() * (start[k + 1] - start[k]))
+
+
+@njit(cache=True, inline="always")
+def _update_pair(x, d, lam, i, j, bounds, start, weight, group):
+    """New weights and classes of rows i and j; returns the bound change (nan: rebase)."""
+    x[i, d] = _speed_pow(x, d, i, lam)
+    x[j, d] = _speed_pow(x, d, j, lam)
+    i, j, si = _reclass(x, d, i, j, bounds, start, weight, group)
+    j, i, sj = _reclass(x, d, j, i, bounds, start, weight, group)
+    return si + sj
+
+
+@njit(cache=True)
+def _run(x, d, cl, lam, c_lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until, acc):
     """Advance to t_stop.
 
-    acc: [dissipated, injected, loss_counter, collisions, candidates, injections,
-    awarded_energy_sum].
+    x: rows (velocity, m, class); cl: (bounds, start, weight, group).  acc: [dissipated,
+    injected, loss_counter, collisions, candidates, injections, awarded_energy_sum].
     """
-    n, d = u.shape
+    bounds, start, weight, group = cl
+    n = x.shape[0]
     nvec = np.zeros(d)
+    g = np.zeros(d)
     q1 = 1.0 - p
+    direct = lam == 1.0 and d <= 3  # n drawn weighted by |g.n|: bound c_lam (B_i + B_j)
     updates = 0
-    total = tree_total(tree) if lam != 0.0 else 0.0  # running sum of m, rebuilt with the tree
+    total = _rebase(x, d, bounds, start, weight, group) if lam != 0.0 else 0.0
+    inj_rate = n * gamma if inj_kind > 0 else 0.0
+    t_inj = t + _exponential(inj_rate)  # the injection clock (memoryless: fresh per call)
     while True:
         if lam == 0.0:
             coll_rate = (n - 1) / 2.0
+        elif direct:
+            coll_rate = (n - 1) / n * c_lam * total
         else:
             coll_rate = (n - 1) / n * total
-        inj_rate = n * gamma if (inj_kind > 0 and t < inj_until) else 0.0
-        rate = coll_rate + inj_rate
-        dt = -math.log(1.0 - np.random.random()) / rate
-        if t + dt >= t_stop:
-            return t_stop
-        t += dt
-        if inj_rate > 0.0 and np.random.random() * rate < inj_rate:
-            k = np.random.randint(n)
+        t_coll = t + _exponential(coll_rate)
+        if t_inj < t_coll and t_inj < inj_until and t_inj < t_stop:
+            t = t_inj  # the pending collision clock is dropped: memoryless, rate changes
+            k = int(np.random.random() * n)
             kk = _partner(n, k)
             if inj_kind == 1:  # lottery: award the loss counter
                 energy = acc[2]
@@ -152,90 +356,122 @@ def _run(u, m, tree, lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until,
                 for _ in range(d):
                     z = np.random.normal()
                     energy += 0.5 * temperature * z * z
-            _kick(u, k, kk, energy, nvec)
+            _kick(x, d, k, kk, energy, nvec)
             acc[1] += energy
             acc[5] += 1
             acc[6] += energy
             if lam != 0.0:
-                for idx in (k, kk):
-                    new = _speed_pow(u, idx, lam)
-                    _fenwick_add(tree, idx, new - m[idx])
-                    total += new - m[idx]
-                    m[idx] = new
+                step = _update_pair(x, d, lam, k, kk, bounds, start, weight, group)
+                if math.isnan(step):
+                    total = _rebase(x, d, bounds, start, weight, group)
+                else:
+                    total += step
+            t_inj = t + _exponential(inj_rate)
             continue
+        if t_coll >= t_stop:
+            return t_stop
+        t = t_coll
         acc[4] += 1
         if lam == 0.0:
-            i = np.random.randint(n)
+            i = int(np.random.random() * n)
+            j = _partner(n, i)
+            gn = _normal_relative(x, d, i, j, nvec)
         else:
-            i = _fenwick_find(tree, np.random.random() * total)
-        j = _partner(n, i)
-        gn = _normal_relative(u, i, j, nvec)
-        if lam != 0.0:
-            bound = m[i] + m[j]
-            rate_ij = abs(gn) if lam == 1.0 else abs(gn) ** lam
-            if bound <= 0.0 or np.random.random() * bound >= rate_ij:
-                continue
+            i = _draw_by_class(start, weight, group, total)
+            j = _partner(n, i)
+            bound = bounds[int(x[i, d + 1])] + bounds[int(x[j, d + 1])]
+            if direct:
+                gn, gabs = _normal_weighted(x, d, i, j, nvec, g)
+                if np.random.random() * bound >= gabs:
+                    continue
+            else:
+                gn = _normal_relative(x, d, i, j, nvec)
+                if np.random.random() * bound >= abs(gn) ** lam:
+                    continue
         for c in range(d):  # Eq. (rule)
             delta = q1 * gn * nvec[c]
-            u[i, c] -= delta
-            u[j, c] += delta
+            x[i, c] -= delta
+            x[j, c] += delta
         loss = p * q1 * gn * gn
         acc[0] += loss
         acc[2] += loss
         acc[3] += 1
         if lam != 0.0:
-            mi = _speed_pow(u, i, lam)
-            mj = _speed_pow(u, j, lam)
-            _fenwick_add(tree, i, mi - m[i])
-            _fenwick_add(tree, j, mj - m[j])
-            total += (mi - m[i]) + (mj - m[j])
-            m[i] = mi
-            m[j] = mj
+            step = _update_pair(x, d, lam, i, j, bounds, start, weight, group)
             updates += 1
-            if updates >= 4 * n:  # rebuild: no drift of the float sums
-                tree[:] = _fenwick_build(m)
-                total = tree_total(tree)
+            if math.isnan(step) or updates >= 4 * n:
+                # a new scale (the gas heats or cools), and no drift of the float sums
+                total = _rebase(x, d, bounds, start, weight, group)
                 updates = 0
+            else:
+                total += step
 
 
 @njit(cache=True)
-def _plain(u, lam, p, n_trials, bound):
+def _plain(x, d, lam, p, n_trials, bound):
     """Plain acceptance-rejection with one global bound: accepted collisions in n_trials."""
-    n, d = u.shape
+    n = x.shape[0]
     nvec = np.zeros(d)
     q1 = 1.0 - p
     accepted = 0
     for _ in range(n_trials):
-        i = np.random.randint(n)
+        i = int(np.random.random() * n)
         j = _partner(n, i)
-        gn = _normal_relative(u, i, j, nvec)
+        gn = _normal_relative(x, d, i, j, nvec)
         if np.random.random() * bound >= abs(gn) ** lam:
             continue
         for c in range(d):
             delta = q1 * gn * nvec[c]
-            u[i, c] -= delta
-            u[j, c] += delta
+            x[i, c] -= delta
+            x[j, c] += delta
         accepted += 1
     return accepted
 
 
+def _mean_abs_n1_pow(d: int, lam: float) -> float:
+    """``<|n_1|^lam>`` for n uniform on the unit sphere in d dimensions."""
+    return math.exp(
+        math.lgamma(d / 2)
+        + math.lgamma((lam + 1) / 2)
+        - 0.5 * math.log(math.pi)
+        - math.lgamma((d + lam) / 2)
+    )
+
+
 class GasState:
-    """Particles, majorant tree and the energy ledger of one DSMC run."""
+    """Particles, speed classes of the majorant and the energy ledger of one DSMC run."""
 
     def __init__(self, n: int, d: int, lam: float, r: float, seed: int):
         _seed(seed)
         rng = np.random.default_rng(seed)
         u = rng.uniform(-1.0, 1.0, size=(n, d))  # Sec. VI: uniform on [-1, 1]
-        u -= u.mean(axis=0)
-        self.u = np.ascontiguousarray(u)
         self.d, self.lam, self.p = d, float(lam), (1 - r) / 2
-        self.m = np.array([_speed_pow(self.u, i, self.lam) for i in range(n)])
-        self.tree = _fenwick_build(self.m)
+        self.classes = (
+            np.zeros(KCLS),  # class bounds B_k
+            np.zeros(KCLS + 1, np.int64),  # first row of each class
+            np.zeros(KCLS),  # class totals (count x bound)
+            np.zeros(GROUPS),  # totals of groups of PER_GROUP classes
+        )
+        self.set_velocities(u - u.mean(axis=0))
+        self.c_lam = _mean_abs_n1_pow(d, self.lam)
+        self.tau0 = 1.0 / self.collision_frequency(rng)
+
+    def set_velocities(self, u: np.ndarray) -> None:
+        """Replace the velocities (shape ``(N, d)``) and restart the clock and the ledger."""
+        n, d = u.shape
+        # rows: velocity (d), weight m = |u|^lam, class index; kept sorted by class
+        self.x = np.zeros((n, d + 2))
+        self.x[:, :d] = u
+        self.x[:, d] = np.sum(u * u, axis=1) ** (self.lam / 2)
         self.t = 0.0
         self.acc = np.zeros(7)
         self.initial_energy = self.kinetic_energy()
         self.initial_momentum = self.u.sum(axis=0)
-        self.tau0 = 1.0 / self.collision_frequency(rng)
+
+    @property
+    def u(self) -> np.ndarray:
+        """The velocities, one row per particle (a view; rows are in class order)."""
+        return self.x[:, : self.d]
 
     def kinetic_energy(self) -> float:
         """Total kinetic energy ``(1/2) sum |u|^2``."""
@@ -243,18 +479,12 @@ class GasState:
 
     def collision_frequency(self, rng) -> float:
         """Mean collisions per particle per unit time (2 x pair events / N), estimated."""
-        n, d, lam = len(self.u), self.d, self.lam
+        n, lam = len(self.u), self.lam
         k = min(200000, n * (n - 1) // 2)
         i = rng.integers(0, n, k)
         j = (i + rng.integers(1, n, k)) % n
         g = np.linalg.norm(self.u[i] - self.u[j], axis=1)
-        c_lam = math.exp(
-            math.lgamma(d / 2)
-            + math.lgamma((lam + 1) / 2)
-            - 0.5 * math.log(math.pi)
-            - math.lgamma((d + lam) / 2)
-        )  # <|n_1|^lam> on the unit sphere
-        return (n - 1) / n * c_lam * float(np.mean(g**lam))
+        return (n - 1) / n * self.c_lam * float(np.mean(g**lam))
 
     def ledger_error(self) -> float:
         """|kinetic + dissipated - injected - initial| / initial (should be round-off)."""
@@ -280,10 +510,11 @@ def run_gas_until(state: GasState, t_stop: float, injection: dict | None, inj_un
         gamma = float(injection["rate"]) / state.tau0  # rate per initial mean free time
         temperature = float(injection.get("temperature", 0.0))
     state.t = _run(
-        state.u,
-        state.m,
-        state.tree,
+        state.x,
+        state.d,
+        state.classes,
         state.lam,
+        state.c_lam,
         state.p,
         state.t,
         t_stop,
@@ -302,5 +533,5 @@ def plain_rejection_rate(state: GasState, trials: int) -> tuple[int, float]:
     """
     umax = float(np.sqrt(np.max(np.sum(state.u * state.u, axis=1))))
     bound = (2 * umax) ** state.lam
-    u = state.u.copy()
-    return int(_plain(u, state.lam, state.p, trials, bound)), bound
+    x = state.x.copy()
+    return int(_plain(x, state.d, state.lam, state.p, trials, bound)), bound
