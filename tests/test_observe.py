@@ -5,6 +5,7 @@ from cascade_theory.sim.observe import (
     _bin_probabilities,
     batch_tail_exponent,
     density,
+    ks_lower_edge,
     log_edges,
     lorentzian_fit,
     power_law_mle,
@@ -54,3 +55,43 @@ def test_window_too_small():
     edges = np.logspace(0, 1, 11)
     with pytest.raises(ValueError, match="fewer than 3 bins"):
         batch_tail_exponent(np.ones((3, 10)), edges, 2, (1.0, 1.3))
+
+
+def _curved_tail_counts(rng, edges, k, batches, n):
+    """Multinomial batches from n(v) ~ v^-k (1 + (5/v)^1.2) on [edges[0], edges[-1]].
+
+    A power law with a correction that dies slowly, like the core's in a driven gas.
+    The bin probabilities come from a fine trapezoid rule in ln v.
+    """
+    probs = []
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        t = np.linspace(np.log(a), np.log(b), 201)
+        v = np.exp(t)
+        y = v ** (1 - k) * (1 + (5 / v) ** 1.2)  # density in ln v
+        probs.append(np.sum((y[1:] + y[:-1]) / 2 * np.diff(t)))
+    probs = np.array(probs) / np.sum(probs)
+    return np.array([rng.multinomial(n, probs) for _ in range(batches)])
+
+
+def test_ks_lower_edge_removes_the_bias_of_a_fixed_edge():
+    # The truth is k = 2.2 (sigma = 3.2 in d = 2).  A fit from v = 1 is biased by the
+    # correction (5/v)^1.2 far beyond its statistical interval (only its window
+    # systematic, 0.8 wide, saves its coverage); the KS edge sits where the correction
+    # is below the noise, and its interval (statistical + systematic) covers the truth.
+    rng = np.random.default_rng(7)
+    edges = log_edges(1, 1e4, 10)
+    counts = _curved_tail_counts(rng, edges, 2.2, 20, 200000)
+    fixed = batch_tail_exponent(counts, edges, 2, (1, 1e4))
+    assert not fixed["sigma_ci_stat"][0] <= 3.2 <= fixed["sigma_ci_stat"][1]
+    assert abs(fixed["sigma_estimate"] - 3.2) > 0.5
+    lo, ks = ks_lower_edge(counts.sum(axis=0), edges, 1, 1e4)
+    assert lo > 10 and ks < 0.01
+    res = batch_tail_exponent(counts, edges, 2, (lo, 1e4))
+    assert res["sigma_ci"][0] <= 3.2 <= res["sigma_ci"][1]
+    assert abs(res["sigma_estimate"] - 3.2) < 0.05
+
+
+def test_ks_lower_edge_refuses_an_empty_candidate_range():
+    edges = log_edges(1, 100, 10)
+    with pytest.raises(ValueError, match="no candidate lower edge"):
+        ks_lower_edge(np.ones(20), edges, 50, 100)

@@ -261,9 +261,7 @@ def _sphere_moment(d, a):
     return exp(lgamma(d / 2) + lgamma((a + 1) / 2) - 0.5 * log(pi) - lgamma((d + a) / 2))
 
 
-@pytest.mark.parametrize(
-    ("d", "lam"), [(1, 1.0), (2, 1.0), (3, 1.0), (2, 0.5), (3, 0.0), (4, 1.0)]
-)
+@pytest.mark.parametrize(("d", "lam"), [(1, 1.0), (2, 1.0), (3, 1.0), (2, 0.5), (3, 0.0), (4, 1.0)])
 def test_collision_and_dissipation_rates_equal_the_exact_pair_sums(d, lam):
     """The class sampler (and the |g.n|-weighted normal for hard spheres) is exact.
 

@@ -17,9 +17,17 @@ laws); the reported ``sigma_ci`` adds the window systematic (the shift of the
 estimate when the fit is restricted to either half of the window), since a
 finite range between v0 and V bends the distribution.
 
-Window rule (gas): ``v_lo = 4 v0`` with ``v0`` the median speed, and
-``v_hi = V / 4`` with ``V`` the injection scale (``sqrt(2 <E_award>)`` for
-lottery injection, the thermal speed ``sqrt(d T)`` for Maxwellian injection).
+Window rule (gas): ``v_hi = V / 4`` with ``V`` the injection scale
+(``sqrt(2 <E_award>)`` for lottery injection, the thermal speed ``sqrt(d T)``
+for Maxwellian injection).  The lower edge is chosen from the data as Clauset,
+Shalizi and Newman (SIAM Rev. 51, 661 (2009), Sec. 3.3) choose ``x_min``: among
+the bin edges from ``4 v0`` (``v0`` the median speed) up to ``v_hi / 10`` (at
+least a decade is kept), the one whose power-law fit on ``[v_lo, v_hi]`` has the
+smallest Kolmogorov-Smirnov distance to the pooled counts
+(:func:`ks_lower_edge`).  The first rule, ``v_lo = 4 v0`` fixed, was biased in
+2D Maxwell molecules, whose local exponent still drifts from 3.24 to 3.20
+between 5 and 100 v0 (the core's correction to the tail decays only like a
+small power of v0/v); it was replaced for every gas scene, not for that one.
 Cascade: ``v_lo = 10 v_min V`` (the sink does not disturb anything above it, all
 moves go down) and ``v_hi = 10^-2 V`` (away from the source transient).
 """
@@ -34,6 +42,7 @@ __all__ = [
     "batch_tail_exponent",
     "cutoff_collapse",
     "density",
+    "ks_lower_edge",
     "log_edges",
     "log_histogram",
     "lorentzian_fit",
@@ -102,6 +111,44 @@ def power_law_mle(counts: np.ndarray, edges: np.ndarray) -> float:
         nll, bounds=(-10, 30), method="bounded", options={"xatol": 1e-10, "maxiter": 500}
     )
     return float(res.x)
+
+
+def ks_lower_edge(
+    counts: np.ndarray, edges: np.ndarray, lo_min: float, hi: float, *, decades: float = 1.0
+) -> tuple[float, float]:
+    """Lower fit edge by Kolmogorov-Smirnov minimisation (Clauset, Shalizi, Newman 2009).
+
+    Candidates are the bin edges ``e`` with ``lo_min <= e <= hi 10^-decades``; for
+    each, a truncated power law is fitted (binned MLE) to the bins in ``[e, hi]``
+    and compared with their empirical distribution function at the bin edges.
+    Returns ``(edge, ks)`` with the smallest distance.
+
+    Examples
+    --------
+    A power law above 10 on a flat core below it: the edge found is at or above
+    10 (above it the exact counts fit every window equally well).
+
+    >>> edges = np.logspace(0, 3, 31)
+    >>> counts = 1e7 * _bin_probabilities(2.0, edges[10:])
+    >>> counts = np.concatenate([np.full(10, counts[0]), counts])
+    >>> edge, ks = ks_lower_edge(counts, edges, 1.0, 1000.0)
+    >>> bool(edge >= 10 * (1 - 1e-12)), ks < 1e-9
+    (True, True)
+    """
+    counts = np.asarray(counts, dtype=float)
+    top = np.nonzero(edges <= hi * (1 + 1e-12))[0][-1]
+    best = (math.nan, math.inf)
+    for k in np.nonzero((edges >= lo_min * (1 - 1e-12)) & (edges <= hi * 10**-decades))[0]:
+        c, e = counts[k:top], edges[k : top + 1]
+        if len(c) < 3 or c.sum() <= 0:
+            continue
+        model = np.cumsum(_bin_probabilities(power_law_mle(c, e), e))
+        ks = float(np.max(np.abs(np.cumsum(c) / c.sum() - model)))
+        if ks < best[1]:
+            best = (float(edges[k]), ks)
+    if not math.isfinite(best[1]):
+        raise ValueError(f"no candidate lower edge in [{lo_min:.4g}, {hi:.4g}]")
+    return best
 
 
 def _window_sigma(batch_counts, edges, d, window):

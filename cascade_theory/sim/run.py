@@ -20,7 +20,13 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from .observe import batch_tail_exponent, log_edges, log_histogram, lorentzian_fit
+from .observe import (
+    batch_tail_exponent,
+    ks_lower_edge,
+    log_edges,
+    log_histogram,
+    lorentzian_fit,
+)
 from .scene import Scene, load_scene
 
 __all__ = ["scaling_exponents", "sigma_theory", "simulate", "simulate_ensemble"]
@@ -141,10 +147,17 @@ def _run_gas(scene: Scene, progress) -> dict:
         out["v0"] = v0
         out["V"] = V
         if obs["tail_exponent"] and medians and np.all(block_counts.sum(axis=1) > 0):
-            window = (4 * v0, V / 4)
-            if window[1] > 4 * window[0]:
-                out.update(batch_tail_exponent(block_counts, edges, scene.d, window))
-                out["fit_rule"] = "gas: [4 v0, V/4], v0 = median speed, V = injection scale"
+            span = math.log10(V / (16 * v0))  # decades from 4 v0 to V/4
+            if span > math.log10(4):
+                pooled = block_counts.sum(axis=0)
+                keep = min(1.0, span - 0.1)  # decades always kept above the lower edge
+                lo, ks = ks_lower_edge(pooled, edges, 4 * v0, V / 4, decades=keep)
+                out.update(batch_tail_exponent(block_counts, edges, scene.d, (lo, V / 4)))
+                out["fit_ks_distance"] = ks
+                out["fit_rule"] = (
+                    "gas: upper edge V/4 (V = injection scale); lower edge by KS minimisation "
+                    "from 4 v0 up to a decade below V/4 (Clauset et al. 2009), v0 = median speed"
+                )
             else:
                 out["fit_error"] = f"no power-law range: v0 = {v0:.3g}, V = {V:.3g}"
     if obs["lorentzian"] and velocities:
