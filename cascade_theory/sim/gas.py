@@ -248,23 +248,18 @@ def _swap_rows(x, a, b):
 def _reclass(x, d, r, track, bounds, start, weight, group):
     """Move row r to the class of its weight x[r, d]; returns (new r, new track, bound change).
 
-    One row swap per class boundary crossed; ``track`` is another row whose new
-    position the caller needs.  The change is nan if the weight is above the top
-    class (the caller rebases).
+    The class is found by walking from the old one, one row swap per class
+    boundary crossed (a collision moves a particle by about three classes, fewer
+    steps than a logarithm costs); ``track`` is another row whose new position the
+    caller needs.  The change is nan if the weight is above the top class (the
+    caller rebases).
     """
     w = x[r, d]
-    k = int(x[r, d + 1])
-    if w <= bounds[k] and (k == 0 or w > bounds[k - 1]):
-        return r, track, 0.0
-    k2 = _class_index(w, bounds)
-    if k2 >= KCLS:
+    k0 = int(x[r, d + 1])
+    if w > bounds[KCLS - 1]:
         return r, track, math.nan
-    delta = bounds[k2] - bounds[k]
-    weight[k] -= bounds[k]
-    weight[k2] += bounds[k2]
-    group[k // PER_GROUP] -= bounds[k]
-    group[k2 // PER_GROUP] += bounds[k2]
-    while k < k2:  # to the end of segment k, which then becomes the head of k + 1
+    k = k0
+    while w > bounds[k]:  # up: to the end of segment k, which then becomes the head of k + 1
         t = start[k + 1] - 1
         _swap_rows(x, r, t)
         if track == t:
@@ -272,7 +267,7 @@ def _reclass(x, d, r, track, bounds, start, weight, group):
         r = t
         start[k + 1] -= 1
         k += 1
-    while k > k2:  # to the head of segment k, which then becomes the end of k - 1
+    while k > 0 and w <= bounds[k - 1]:  # down: to the head of k, then the end of k - 1
         t = start[k]
         _swap_rows(x, r, t)
         if track == t:
@@ -280,8 +275,14 @@ def _reclass(x, d, r, track, bounds, start, weight, group):
         r = t
         start[k] += 1
         k -= 1
-    x[r, d + 1] = k2
-    return r, track, delta
+    if k == k0:
+        return r, track, 0.0
+    weight[k0] -= bounds[k0]
+    weight[k] += bounds[k]
+    group[k0 // PER_GROUP] -= bounds[k0]
+    group[k // PER_GROUP] += bounds[k]
+    x[r, d + 1] = k
+    return r, track, bounds[k] - bounds[k0]
 
 
 @njit(cache=True, inline="always")
