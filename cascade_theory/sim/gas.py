@@ -16,9 +16,8 @@ pair: for ``0 < lam <= 1``,
 holds ``m <= b``, class ``k >= 1`` holds ``b 2^((k-1)/4) < m <= B_k = b 2^(k/4)``
 (quarter octaves, 128 classes; ``b`` is re-chosen from the mean weight every
 ``4N`` collisions and whenever a weight would leave the top class).  Proposing
-``i`` with probability proportional to its class bound ``B_i`` (the class by two
-short scans, over 16 group totals and the 8 classes of the group, then a
-uniform member) and ``j``
+``i`` with probability proportional to its class bound ``B_i`` (the class from a
+Fenwick tree of the 128 class totals, then a uniform member) and ``j``
 uniformly gives pairs with probability proportional to ``B_i + B_j``; accepting
 with ``|g.n|^lam/(B_i + B_j)`` is exact, at a cost independent of ``N``.
 
@@ -55,8 +54,6 @@ __all__ = ["GasState", "plain_rejection_rate", "run_gas_until"]
 
 QCLS = 4  # classes per octave of m = |u|^lam
 KCLS = 128  # number of classes
-PER_GROUP = 8  # classes per group of the two-level sampler
-GROUPS = KCLS // PER_GROUP
 
 
 @njit(cache=True)
@@ -194,12 +191,13 @@ def _class_index(w, bounds):
 
 
 @njit(cache=True)
-def _rebase(x, d, bounds, start, weight, group):
+def _rebase(x, d, bounds, start, tree, count, cls, old):
     """Re-choose the class scale, sort the rows of x by class; returns the total of the bounds.
 
     Row layout: the d velocity components, then m = |u|^lam, then the class index.
     The scale b is a power of two 2^12 below the mean weight, raised if needed so
-    that the largest weight fits in the top class.  The sort is stable.
+    that the largest weight fits in the top class.  The sort is stable; count, cls
+    and old are scratch (nothing is allocated: see _run).
     """
     n = x.shape[0]
     mean = 0.0
@@ -214,27 +212,32 @@ def _rebase(x, d, bounds, start, weight, group):
     bounds[0] = b
     for k in range(1, KCLS):
         bounds[k] = b * 2.0 ** (k / QCLS)
-    count = np.zeros(KCLS, np.int64)
-    cls = np.empty(n, np.int64)
+    for k in range(KCLS):
+        count[k] = 0
     for i in range(n):
         cls[i] = _class_index(x[i, d], bounds)
         count[cls[i]] += 1
     start[0] = 0
     for k in range(KCLS):
         start[k + 1] = start[k] + count[k]
-    cursor = start[:KCLS].copy()
-    old = x.copy()
     for i in range(n):
-        r = cursor[cls[i]]
-        cursor[cls[i]] += 1
+        for c in range(d + 2):
+            old[i, c] = x[i, c]
+    for k in range(KCLS):
+        count[k] = start[k]  # now the next free row of each class
+    for i in range(n):
+        r = count[cls[i]]
+        count[cls[i]] += 1
         for c in range(d + 1):
             x[r, c] = old[i, c]
         x[r, d + 1] = cls[i]
-    weight[:] = count * bounds
+    for k in range(KCLS + 1):
+        tree[k] = 0.0
     total = 0.0
-    for h in range(GROUPS):
-        group[h] = weight[h * PER_GROUP : (h + 1) * PER_GROUP].sum()
-        total += group[h]
+    for k in range(KCLS):
+        wk = (start[k + 1] - start[k]) * bounds[k]
+        _tree_add(tree, k, wk)
+        total += wk
     return total
 
 
@@ -245,7 +248,7 @@ def _swap_rows(x, a, b):
 
 
 @njit(cache=True, inline="always")
-def _reclass(x, d, r, track, bounds, start, weight, group):
+def _reclass(x, d, r, track, bounds, start, tree):
     """Move row r to the class of its weight x[r, d]; returns (new r, new track, bound change).
 
     The class is found by walking from the old one, one row swap per class
@@ -277,64 +280,96 @@ def _reclass(x, d, r, track, bounds, start, weight, group):
         k -= 1
     if k == k0:
         return r, track, 0.0
-    weight[k0] -= bounds[k0]
-    weight[k] += bounds[k]
-    group[k0 // PER_GROUP] -= bounds[k0]
-    group[k // PER_GROUP] += bounds[k]
+    _tree_add(tree, k0, -bounds[k0])
+    _tree_add(tree, k, bounds[k])
     x[r, d + 1] = k
     return r, track, bounds[k] - bounds[k0]
 
 
 @njit(cache=True, inline="always")
-def _draw_by_class(start, weight, group, total):
+def _tree_add(tree, k, delta):
+    """Add delta to class k of the Fenwick tree of class totals (KCLS leaves)."""
+    k += 1
+    while k <= KCLS:
+        tree[k] += delta
+        k += k & -k
+
+
+@njit(cache=True, inline="always")
+def _draw_by_class(start, tree, total):
     """A row with probability proportional to its class bound.
 
-    Two linear scans: over the GROUPS group totals, then over the classes of the
-    chosen group (a Fenwick tree over 128 leaves costs more, in its updates).
+    The class comes from the Fenwick tree of class totals, walked without
+    branches (the comparisons are unpredictable: branches cost more than the
+    walk; linear scans over group totals measured 58 ns a draw against 14 ns).
     """
     target = np.random.random() * total
-    g = GROUPS - 1
-    for h in range(GROUPS):
-        if target < group[h]:
-            g = h
-            break
-        target -= group[h]
-    k = (g + 1) * PER_GROUP - 1
-    for c in range(g * PER_GROUP, (g + 1) * PER_GROUP):
-        if target < weight[c]:
-            k = c
-            break
-        target -= weight[c]
+    pos = 0
+    step = KCLS // 2
+    while step > 0:
+        nxt = pos + step
+        value = tree[nxt]
+        take = value <= target
+        target -= value * take
+        pos += step * take
+        step //= 2
+    k = pos  # the class whose prefix sum first exceeds the target
     while start[k + 1] == start[k]:  # an empty class hit through round-off: next one down
         k = k - 1 if k > 0 else KCLS - 1
     return start[k] + int(np.random.random() * (start[k + 1] - start[k]))
 
 
 @njit(cache=True, inline="always")
-def _update_pair(x, d, lam, i, j, bounds, start, weight, group):
+def _update_pair(x, d, lam, i, j, bounds, start, tree):
     """New weights and classes of rows i and j; returns the bound change (nan: rebase)."""
     x[i, d] = _speed_pow(x, d, i, lam)
     x[j, d] = _speed_pow(x, d, j, lam)
-    i, j, si = _reclass(x, d, i, j, bounds, start, weight, group)
-    j, i, sj = _reclass(x, d, j, i, bounds, start, weight, group)
+    i, j, si = _reclass(x, d, i, j, bounds, start, tree)
+    j, i, sj = _reclass(x, d, j, i, bounds, start, tree)
     return si + sj
 
 
-@njit(cache=True)
-def _run(x, d, cl, lam, c_lam, p, t, t_stop, inj_kind, gamma, temperature, inj_until, acc):
+# No reference counting in the hot loop: with numba's runtime (NRT) on, the arrays
+# passed to the inlined helpers are increfed and decrefed with atomic instructions
+# on every trial, 41% of the run time in a perf profile (NRT_incref/NRT_decref).
+# The loop allocates nothing (scratch comes from the caller), so the runtime is
+# not needed; numba refuses at compile time anything that would need it.
+# Measured, 2D hard spheres, N = 1e5: 3.2e6 -> 4.1e6 collisions/s.
+@njit(cache=True, _nrt=False)
+def _run(
+    x,
+    d,
+    bounds,
+    start,
+    tree,
+    count,
+    cls,
+    old,
+    lam,
+    c_lam,
+    p,
+    t,
+    t_stop,
+    inj_kind,
+    gamma,
+    temperature,
+    inj_until,
+    acc,
+    nvec,
+    g,
+):
     """Advance to t_stop.
 
-    x: rows (velocity, m, class); cl: (bounds, start, weight, group).  acc: [dissipated,
-    injected, loss_counter, collisions, candidates, injections, awarded_energy_sum].
+    x: rows (velocity, m, class); bounds, start, tree: the speed classes (count,
+    cls, old: scratch of the class sort); nvec, g: scratch vectors of length d.
+    acc: [dissipated, injected, loss_counter, collisions, candidates, injections,
+    awarded_energy_sum].
     """
-    bounds, start, weight, group = cl
     n = x.shape[0]
-    nvec = np.zeros(d)
-    g = np.zeros(d)
     q1 = 1.0 - p
     direct = lam == 1.0 and d <= 3  # n drawn weighted by |g.n|: bound c_lam (B_i + B_j)
     updates = 0
-    total = _rebase(x, d, bounds, start, weight, group) if lam != 0.0 else 0.0
+    total = _rebase(x, d, bounds, start, tree, count, cls, old) if lam != 0.0 else 0.0
     inj_rate = n * gamma if inj_kind > 0 else 0.0
     t_inj = t + _exponential(inj_rate)  # the injection clock (memoryless: fresh per call)
     while True:
@@ -362,9 +397,9 @@ def _run(x, d, cl, lam, c_lam, p, t, t_stop, inj_kind, gamma, temperature, inj_u
             acc[5] += 1
             acc[6] += energy
             if lam != 0.0:
-                step = _update_pair(x, d, lam, k, kk, bounds, start, weight, group)
+                step = _update_pair(x, d, lam, k, kk, bounds, start, tree)
                 if math.isnan(step):
-                    total = _rebase(x, d, bounds, start, weight, group)
+                    total = _rebase(x, d, bounds, start, tree, count, cls, old)
                 else:
                     total += step
             t_inj = t + _exponential(inj_rate)
@@ -378,7 +413,7 @@ def _run(x, d, cl, lam, c_lam, p, t, t_stop, inj_kind, gamma, temperature, inj_u
             j = _partner(n, i)
             gn = _normal_relative(x, d, i, j, nvec)
         else:
-            i = _draw_by_class(start, weight, group, total)
+            i = _draw_by_class(start, tree, total)
             j = _partner(n, i)
             bound = bounds[int(x[i, d + 1])] + bounds[int(x[j, d + 1])]
             if direct:
@@ -398,11 +433,11 @@ def _run(x, d, cl, lam, c_lam, p, t, t_stop, inj_kind, gamma, temperature, inj_u
         acc[2] += loss
         acc[3] += 1
         if lam != 0.0:
-            step = _update_pair(x, d, lam, i, j, bounds, start, weight, group)
+            step = _update_pair(x, d, lam, i, j, bounds, start, tree)
             updates += 1
             if math.isnan(step) or updates >= 4 * n:
                 # a new scale (the gas heats or cools), and no drift of the float sums
-                total = _rebase(x, d, bounds, start, weight, group)
+                total = _rebase(x, d, bounds, start, tree, count, cls, old)
                 updates = 0
             else:
                 total += step
@@ -447,12 +482,6 @@ class GasState:
         rng = np.random.default_rng(seed)
         u = rng.uniform(-1.0, 1.0, size=(n, d))  # Sec. VI: uniform on [-1, 1]
         self.d, self.lam, self.p = d, float(lam), (1 - r) / 2
-        self.classes = (
-            np.zeros(KCLS),  # class bounds B_k
-            np.zeros(KCLS + 1, np.int64),  # first row of each class
-            np.zeros(KCLS),  # class totals (count x bound)
-            np.zeros(GROUPS),  # totals of groups of PER_GROUP classes
-        )
         self.set_velocities(u - u.mean(axis=0))
         self.c_lam = _mean_abs_n1_pow(d, self.lam)
         self.tau0 = 1.0 / self.collision_frequency(rng)
@@ -462,6 +491,14 @@ class GasState:
         n, d = u.shape
         # rows: velocity (d), weight m = |u|^lam, class index; kept sorted by class
         self.x = np.zeros((n, d + 2))
+        self.classes = (
+            np.zeros(KCLS),  # class bounds B_k
+            np.zeros(KCLS + 1, np.int64),  # first row of each class
+            np.zeros(KCLS + 1),  # Fenwick tree of the class totals (count x bound)
+            np.zeros(KCLS, np.int64),  # scratch of the class sort
+            np.zeros(n, np.int64),
+            np.zeros((n, d + 2)),
+        )
         self.x[:, :d] = u
         self.x[:, d] = np.sum(u * u, axis=1) ** (self.lam / 2)
         self.t = 0.0
@@ -513,7 +550,7 @@ def run_gas_until(state: GasState, t_stop: float, injection: dict | None, inj_un
     state.t = _run(
         state.x,
         state.d,
-        state.classes,
+        *state.classes,
         state.lam,
         state.c_lam,
         state.p,
@@ -524,6 +561,8 @@ def run_gas_until(state: GasState, t_stop: float, injection: dict | None, inj_un
         temperature,
         inj_until,
         state.acc,
+        np.zeros(state.d),
+        np.zeros(state.d),
     )
 
 
