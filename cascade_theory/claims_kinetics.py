@@ -193,7 +193,7 @@ def _sim_sigma() -> Claim:
     )
 
     def build(data):
-        rows, ok, missed = [], True, []
+        rows, ok, missed, worst = [], True, [], 0.0
         for name in (
             "driven-1d-maxwell",
             "driven-1d-hard-spheres",
@@ -206,10 +206,13 @@ def _sim_sigma() -> Claim:
                 ok = False
                 continue
             lo, hi = res["sigma_ci"]
-            covers = lo <= res["sigma_theory"] <= hi
+            th = res["sigma_theory"]
+            covers = lo <= th <= hi
             ok = ok and covers
+            worst = max(worst, abs(res["sigma_estimate"] / th - 1))
             if not covers:
-                missed.append(name)
+                gap = (lo - th if th < lo else th - hi) / th
+                missed.append(f"{name} (by {100 * gap:.2f}% of sigma)")
             rows.append(
                 f"{name}: {res['sigma_estimate']:.4f} [{lo:.4f}, {hi:.4f}] vs "
                 f"{res['sigma_theory']:.4f}"
@@ -222,9 +225,9 @@ def _sim_sigma() -> Claim:
             "; ".join(rows),
             "agrees" if ok else "qualified",
             "statistical: nonlinear DSMC (cascade_theory/data/validation.json), 95% intervals",
-            "All five lie within 3% of Eq. (main); "
+            f"The largest deviation from Eq. (main) is {100 * worst:.2f}%; "
             + (
-                f"the interval misses the theory for {', '.join(missed)} (by about 0.03%); "
+                f"the interval misses the theory for {', '.join(missed)}; "
                 if missed
                 else "every interval covers the theory; "
             )
@@ -306,8 +309,11 @@ def _sim_scales_2d() -> Claim:
         if not res:
             return _missing("sim-scales-2d-hard-spheres", "VI", statement, "no scan")
         fit, th = res["exponent_fit"], res["exponent_theory"]
+        eps = -1 / th["V"] - 1  # sigma - d - 2 for d = 2, lam = 1 (th["V"] = -1/(sigma-d-lam))
         rows = ", ".join(
-            f"gamma = {r['rate']:g}: V = {r['V']:.3g}, v0 = {r['v0']:.3g}" for r in res["scan"]
+            f"gamma = {r['rate']:g}: V = {r['V']:.3g}, v0 = {r['v0']:.3g} "
+            f"((V/v0)^-(sigma-d-2) = {(r['V'] / r['v0']) ** -eps:.2f})"
+            for r in res["scan"]
         )
         return Claim(
             "sim-scales-2d-hard-spheres",
@@ -320,10 +326,12 @@ def _sim_scales_2d() -> Claim:
             "qualified",
             "statistical: DSMC scan in gamma",
             "Eq. (bal) holds with the measured V and v0, but v0 is not constant in the "
-            "accessible range: with sigma - d - 2 = 0.149 the tail holds a sizeable share of the "
-            "energy until V/v0 is astronomically large, so v0 falls with gamma and V grows more "
-            "slowly than gamma^(-1/(sigma-d-lam)). The asymptotic statement needs that "
-            "qualification.",
+            f"accessible range. With sigma - d - 2 = {eps:.3f} the tail's share of the energy, "
+            "about (1 - (V/v0)^-(sigma-d-2))/(sigma-d-2) in units of v0^2, is still growing: "
+            "the factor (V/v0)^-(sigma-d-2) falls below 0.1 only at "
+            f"V/v0 = 10^(1/(sigma-d-2)) = {10 ** (1 / eps):.1e}. So v0 falls with gamma and V "
+            "grows more slowly than gamma^(-1/(sigma-d-lam)); the asymptotic statement holds "
+            "only beyond that range.",
         )
 
     return _statistical("sim-scales-2d-hard-spheres", "VI", statement, build)

@@ -1,3 +1,5 @@
+import itertools
+
 import numpy as np
 import pytest
 
@@ -64,7 +66,7 @@ def _curved_tail_counts(rng, edges, k, batches, n):
     The bin probabilities come from a fine trapezoid rule in ln v.
     """
     probs = []
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
+    for a, b in itertools.pairwise(edges):
         t = np.linspace(np.log(a), np.log(b), 201)
         v = np.exp(t)
         y = v ** (1 - k) * (1 + (5 / v) ** 1.2)  # density in ln v

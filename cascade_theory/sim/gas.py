@@ -363,13 +363,21 @@ def _run(
     x: rows (velocity, m, class); bounds, start, tree: the speed classes (count,
     cls, old: scratch of the class sort); nvec, g: scratch vectors of length d.
     acc: [dissipated, injected, loss_counter, collisions, candidates, injections,
-    awarded_energy_sum].
+    awarded_energy_sum, collisions since the classes were last rebuilt (-1: never)].
     """
     n = x.shape[0]
     q1 = 1.0 - p
     direct = lam == 1.0 and d <= 3  # n drawn weighted by |g.n|: bound c_lam (B_i + B_j)
-    updates = 0
-    total = _rebase(x, d, bounds, start, tree, count, cls, old) if lam != 0.0 else 0.0
+    total = 0.0
+    if lam != 0.0:
+        if acc[7] < 0:  # fresh velocities: sort them into classes
+            total = _rebase(x, d, bounds, start, tree, count, cls, old)
+            acc[7] = 0
+        else:  # the classes persist between calls; the total is the tree's
+            k = KCLS
+            while k > 0:
+                total += tree[k]
+                k -= k & -k
     inj_rate = n * gamma if inj_kind > 0 else 0.0
     t_inj = t + _exponential(inj_rate)  # the injection clock (memoryless: fresh per call)
     while True:
@@ -434,13 +442,24 @@ def _run(
         acc[3] += 1
         if lam != 0.0:
             step = _update_pair(x, d, lam, i, j, bounds, start, tree)
-            updates += 1
-            if math.isnan(step) or updates >= 4 * n:
+            acc[7] += 1
+            if math.isnan(step) or acc[7] >= 4 * n:
                 # a new scale (the gas heats or cools), and no drift of the float sums
                 total = _rebase(x, d, bounds, start, tree, count, cls, old)
-                updates = 0
+                acc[7] = 0
             else:
                 total += step
+
+
+@njit(cache=True)
+def _speed_squares(x, d):
+    out = np.empty(x.shape[0])
+    for i in range(x.shape[0]):
+        s = 0.0
+        for c in range(d):
+            s += x[i, c] * x[i, c]
+        out[i] = s
+    return out
 
 
 @njit(cache=True)
@@ -502,7 +521,8 @@ class GasState:
         self.x[:, :d] = u
         self.x[:, d] = np.sum(u * u, axis=1) ** (self.lam / 2)
         self.t = 0.0
-        self.acc = np.zeros(7)
+        self.acc = np.zeros(8)
+        self.acc[7] = -1  # the classes are built at the first step
         self.initial_energy = self.kinetic_energy()
         self.initial_momentum = self.u.sum(axis=0)
 
@@ -511,9 +531,17 @@ class GasState:
         """The velocities, one row per particle (a view; rows are in class order)."""
         return self.x[:, : self.d]
 
+    def speed_squares(self) -> np.ndarray:
+        """``|u|^2`` of every particle (a new contiguous array; rows in class order)."""
+        return _speed_squares(self.x, self.d)
+
+    def speeds(self) -> np.ndarray:
+        """``|u|`` of every particle."""
+        return np.sqrt(self.speed_squares())
+
     def kinetic_energy(self) -> float:
-        """Total kinetic energy ``(1/2) sum |u|^2``."""
-        return 0.5 * float(np.sum(self.u * self.u))
+        """Total kinetic energy ``(1/2) sum |u|^2`` (pairwise summation)."""
+        return 0.5 * float(np.sum(self.speed_squares()))
 
     def collision_frequency(self, rng) -> float:
         """Mean collisions per particle per unit time (2 x pair events / N), estimated."""

@@ -113,7 +113,7 @@ def _run_gas(scene: Scene, progress) -> dict:
                 awards_at_meas = (state.acc[5], state.acc[6])
             speeds = None
             if need_hist and t_next >= t_meas:
-                speeds = np.sqrt(np.sum(state.u * state.u, axis=1))
+                speeds = state.speeds()
                 block = min(B - 1, int(B * (t_next - t_meas) / max(t_end - t_meas, 1e-300)))
                 block_counts[block] += log_histogram(speeds, edges)
                 medians.append(float(np.median(speeds)))
@@ -122,7 +122,7 @@ def _run_gas(scene: Scene, progress) -> dict:
             if obs["energy"]:
                 series.append([t_next / tau0, state.kinetic_energy(), state.acc[0], state.acc[1]])
             if any(abs(t_next - s * tau0) < 1e-9 * tau0 for s in obs["snapshots"]):
-                sp = speeds if speeds is not None else np.sqrt(np.sum(state.u**2, axis=1))
+                sp = speeds if speeds is not None else state.speeds()
                 snapshots.append({"t": t_next / tau0, "counts": log_histogram(sp, edges).tolist()})
             if progress:
                 progress(k + 1, len(times))
