@@ -292,5 +292,5 @@ def test_collision_and_dissipation_rates_equal_the_exact_pair_sums(d, lam):
     assert abs(before[0] / after[0] - 1) < 0.01  # stationary, as assumed
     k = s.collisions
     assert abs(k - rate * T) < 4.5 * np.sqrt(rate * T)  # Poisson count
-    dissipated = s.acc[0]
+    dissipated = s.dissipated
     assert abs(dissipated - loss * T) < 4.5 * np.sqrt(loss2 * T)  # compound Poisson

@@ -363,7 +363,8 @@ def _run(
     x: rows (velocity, m, class); bounds, start, tree: the speed classes (count,
     cls, old: scratch of the class sort); nvec, g: scratch vectors of length d.
     acc: [dissipated, injected, loss_counter, collisions, candidates, injections,
-    awarded_energy_sum, collisions since the classes were last rebuilt (-1: never)].
+    awarded_energy_sum, collisions since the classes were last rebuilt (-1: never),
+    compensation of the dissipated sum].
     """
     n = x.shape[0]
     q1 = 1.0 - p
@@ -437,7 +438,9 @@ def _run(
             x[i, c] -= delta
             x[j, c] += delta
         loss = p * q1 * gn * gn
-        acc[0] += loss
+        total_loss = acc[0] + loss  # compensated (Kahan-Babuska) sum: 1e9 small terms
+        acc[8] += (acc[0] - total_loss) + loss
+        acc[0] = total_loss
         acc[2] += loss
         acc[3] += 1
         if lam != 0.0:
@@ -521,7 +524,7 @@ class GasState:
         self.x[:, :d] = u
         self.x[:, d] = np.sum(u * u, axis=1) ** (self.lam / 2)
         self.t = 0.0
-        self.acc = np.zeros(8)
+        self.acc = np.zeros(9)
         self.acc[7] = -1  # the classes are built at the first step
         self.initial_energy = self.kinetic_energy()
         self.initial_momentum = self.u.sum(axis=0)
@@ -554,8 +557,13 @@ class GasState:
 
     def ledger_error(self) -> float:
         """|kinetic + dissipated - injected - initial| / initial (should be round-off)."""
-        total = self.kinetic_energy() + self.acc[0] - self.acc[1]
+        total = self.kinetic_energy() + self.dissipated - self.acc[1]
         return abs(total - self.initial_energy) / self.initial_energy
+
+    @property
+    def dissipated(self) -> float:
+        """Energy dissipated in collisions so far (compensated sum)."""
+        return float(self.acc[0] + self.acc[8])
 
     @property
     def collisions(self) -> int:

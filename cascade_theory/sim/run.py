@@ -120,7 +120,8 @@ def _run_gas(scene: Scene, progress) -> dict:
             if obs["lorentzian"] and t_next >= t_meas and len(velocities) < 20:
                 velocities.append(state.u[:, 0].copy())
             if obs["energy"]:
-                series.append([t_next / tau0, state.kinetic_energy(), state.acc[0], state.acc[1]])
+                energy = state.kinetic_energy()
+                series.append([t_next / tau0, energy, state.dissipated, state.acc[1]])
             if any(abs(t_next - s * tau0) < 1e-9 * tau0 for s in obs["snapshots"]):
                 sp = speeds if speeds is not None else state.speeds()
                 snapshots.append({"t": t_next / tau0, "counts": log_histogram(sp, edges).tolist()})
