@@ -9,6 +9,7 @@ from cascade_theory.sim.observe import (
     density,
     ks_lower_edge,
     log_edges,
+    log_periodic_fit,
     lorentzian_fit,
     power_law_mle,
 )
@@ -97,3 +98,22 @@ def test_ks_lower_edge_refuses_an_empty_candidate_range():
     edges = log_edges(1, 100, 10)
     with pytest.raises(ValueError, match="no candidate lower edge"):
         ks_lower_edge(np.ones(20), edges, 50, 100)
+
+
+def test_log_periodic_fit_finds_the_period_it_is_given_and_not_others():
+    # Multinomial counts with bin probabilities v^-3 10^(0.25 cos(2 pi log10(v)/log10 2))
+    # x width at the bin centres, on [1, 1e3]: the known period recovers the amplitude
+    # 0.25 and the slope -3; a wrong period explains almost nothing.
+    rng = np.random.default_rng(3)
+    edges = log_edges(1, 1e3, 10)
+    v = np.sqrt(edges[:-1] * edges[1:])
+    per = np.log10(2)
+    prob = np.diff(edges) * v**-3 * 10 ** (0.25 * np.cos(2 * np.pi * np.log10(v) / per))
+    counts = rng.multinomial(10**8, prob / prob.sum())
+    fit = log_periodic_fit(counts, edges, (1, 1e3), per)
+    assert abs(fit["amplitude"] - 0.25) < 0.01 and fit["explained"] > 0.9
+    assert abs(fit["slope"] + 3) < 0.05
+    other = log_periodic_fit(counts, edges, (1, 1e3), 0.25)
+    assert other["explained"] < 0.05
+    with pytest.raises(ValueError, match="fewer than 5"):
+        log_periodic_fit(counts, edges, (1, 2), per)

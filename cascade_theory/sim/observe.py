@@ -45,6 +45,7 @@ __all__ = [
     "ks_lower_edge",
     "log_edges",
     "log_histogram",
+    "log_periodic_fit",
     "lorentzian_fit",
     "power_law_mle",
 ]
@@ -218,6 +219,48 @@ def batch_tail_exponent(
         "batches": B,
         "fit_window": [float(sub_edges[0]), float(sub_edges[-1])],
         "per_batch": [float(x) for x in estimates],
+    }
+
+
+def log_periodic_fit(
+    counts: np.ndarray, edges: np.ndarray, window: tuple[float, float], period: float
+) -> dict:
+    """Amplitude of a modulation periodic in ``log10 v`` on top of a power law.
+
+    Over the bins inside ``window``, ``log10`` of the density (counts per unit
+    ``v``) is fitted by a straight line, and its residuals by
+    ``a cos(2 pi log10(v)/period) + b sin(...)``.  Returns the slope, the
+    amplitude ``hypot(a, b)`` (in ``log10`` counts) and the share of the residual
+    variance the sinusoid removes.  For the 1D completely inelastic gas the
+    period is ``log10 2`` (see docs/simulations.md).
+
+    Examples
+    --------
+    >>> edges = log_edges(1, 1e4, 10)
+    >>> v = np.sqrt(edges[:-1] * edges[1:])
+    >>> counts = np.diff(edges) * v**-3 * 10 ** (0.2 * np.cos(2 * np.pi * np.log10(v) / 0.5))
+    >>> fit = log_periodic_fit(counts, edges, (1, 1e4), 0.5)
+    >>> round(fit["amplitude"], 3), fit["explained"] > 0.99
+    (0.2, True)
+    """
+    lo, hi = window
+    idx = np.nonzero((edges[:-1] >= lo * (1 - 1e-12)) & (edges[1:] <= hi * (1 + 1e-12)))[0]
+    idx = idx[np.asarray(counts)[idx] > 0]
+    if len(idx) < 5:
+        raise ValueError(f"window [{lo:.4g}, {hi:.4g}] holds fewer than 5 occupied bins")
+    x = np.log10(np.sqrt(edges[idx] * edges[idx + 1]))
+    y = np.log10(np.asarray(counts, dtype=float)[idx] / np.diff(edges)[idx])
+    line = np.polyfit(x, y, 1)
+    res = y - np.polyval(line, x)
+    basis = np.column_stack([np.cos(2 * np.pi * x / period), np.sin(2 * np.pi * x / period)])
+    coef, *_ = np.linalg.lstsq(basis, res, rcond=None)
+    left = res - basis @ coef
+    total = float(np.sum(res**2))
+    return {
+        "slope": float(line[0]),
+        "amplitude": float(np.hypot(*coef)),
+        "explained": 1 - float(np.sum(left**2)) / total if total > 0 else 0.0,
+        "period": float(period),
     }
 
 
