@@ -2,8 +2,8 @@
 
 The bin-pair Monte Carlo draws bins proportional to ``f_a sum_b K_ab``:
 ``O(log n)`` per draw and per update.  (The gas DSMC uses speed classes
-instead, see :mod:`cascade_theory.sim.gas`: there the weights change at every
-collision and the tree's updates dominated.)
+over a tree of the 128 class totals, see :mod:`cascade_theory.sim.gas`.)  The
+functions are inlined into their callers.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ def _fenwick_build(values):
     return tree
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _fenwick_add(tree, i, delta):
     n = tree.size - 1
     k = i + 1
@@ -36,24 +36,31 @@ def _fenwick_add(tree, i, delta):
         k += k & -k
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _fenwick_find(tree, target):
-    """Smallest index i with prefix sum (0..i) > target."""
+    """Smallest index i with prefix sum (0..i) > target.
+
+    The walk has no data-dependent branch (the comparisons are unpredictable:
+    branches cost more than the walk); subtracting 0.0 leaves the target exact,
+    so the result is that of the branching walk.
+    """
     n = tree.size - 1
     pos = 0
     step = 1
-    while step * 2 <= n:
+    while step * 2 < n:  # for n a power of two, the step n (the total) would only clamp
         step *= 2
     while step > 0:
         nxt = pos + step
-        if nxt <= n and tree[nxt] <= target:
-            target -= tree[nxt]
-            pos = nxt
+        if nxt <= n:
+            value = tree[nxt]
+            take = value <= target
+            target -= value * take
+            pos += step * take
         step //= 2
     return min(pos, n - 1)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def tree_total(tree):
     """Sum of all weights in the tree."""
     n = tree.size - 1

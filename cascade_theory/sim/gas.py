@@ -50,6 +50,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .fenwick import _fenwick_add, tree_total
+
 __all__ = ["GasState", "plain_rejection_rate", "run_gas_until"]
 
 QCLS = 4  # classes per octave of m = |u|^lam
@@ -236,7 +238,7 @@ def _rebase(x, d, bounds, start, tree, count, cls, old):
     total = 0.0
     for k in range(KCLS):
         wk = (start[k + 1] - start[k]) * bounds[k]
-        _tree_add(tree, k, wk)
+        _fenwick_add(tree, k, wk)
         total += wk
     return total
 
@@ -280,40 +282,30 @@ def _reclass(x, d, r, track, bounds, start, tree):
         k -= 1
     if k == k0:
         return r, track, 0.0
-    _tree_add(tree, k0, -bounds[k0])
-    _tree_add(tree, k, bounds[k])
+    _fenwick_add(tree, k0, -bounds[k0])
+    _fenwick_add(tree, k, bounds[k])
     x[r, d + 1] = k
     return r, track, bounds[k] - bounds[k0]
-
-
-@njit(cache=True, inline="always")
-def _tree_add(tree, k, delta):
-    """Add delta to class k of the Fenwick tree of class totals (KCLS leaves)."""
-    k += 1
-    while k <= KCLS:
-        tree[k] += delta
-        k += k & -k
 
 
 @njit(cache=True, inline="always")
 def _draw_by_class(start, tree, total):
     """A row with probability proportional to its class bound.
 
-    The class comes from the Fenwick tree of class totals, walked without
-    branches (the comparisons are unpredictable: branches cost more than the
-    walk; linear scans over group totals measured 58 ns a draw against 14 ns).
+    The class comes from the Fenwick tree of class totals (a branch-free walk:
+    linear scans over group totals measured 58 ns a draw against 14 ns).
     """
+    # _fenwick_find's walk, for the fixed KCLS = 2^7 leaves: with the size a
+    # compile-time constant the walk unrolls (4% faster overall, measured)
     target = np.random.random() * total
-    pos = 0
+    k = 0
     step = KCLS // 2
     while step > 0:
-        nxt = pos + step
-        value = tree[nxt]
+        value = tree[k + step]
         take = value <= target
         target -= value * take
-        pos += step * take
+        k += step * take
         step //= 2
-    k = pos  # the class whose prefix sum first exceeds the target
     while start[k + 1] == start[k]:  # an empty class hit through round-off: next one down
         k = k - 1 if k > 0 else KCLS - 1
     return start[k] + int(np.random.random() * (start[k + 1] - start[k]))
@@ -375,10 +367,7 @@ def _run(
             total = _rebase(x, d, bounds, start, tree, count, cls, old)
             acc[7] = 0
         else:  # the classes persist between calls; the total is the tree's
-            k = KCLS
-            while k > 0:
-                total += tree[k]
-                k -= k & -k
+            total = tree_total(tree)
     inj_rate = n * gamma if inj_kind > 0 else 0.0
     t_inj = t + _exponential(inj_rate)  # the injection clock (memoryless: fresh per call)
     while True:
