@@ -259,7 +259,10 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
         + (" --quick" if quick else "")
         + ". Intervals are 95%: batch means (independent line batches for the cascade, "
         "time blocks for the gas) plus the fit-window systematic (see "
-        "`cascade_theory/sim/observe.py`).",
+        "`cascade_theory/sim/observe.py`). Gas fit windows end at V/4 and start at the "
+        "lower edge of smallest Kolmogorov-Smirnov distance from 4 v0 up (Clauset, Shalizi "
+        "and Newman 2009); this rule replaced a fixed [4 v0, V/4] after that one missed the "
+        "theory for 2D Maxwell molecules (docs/simulations.md).",
         "",
         "| scene | model | d | lam | r | sigma (sim) | 95% interval | theory | rel. error | "
         "covers | work | wall (s) |",
@@ -399,6 +402,11 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
                 facts.append(
                     f"{key} = {value:.4g}" if isinstance(value, float) else f"{key} = {value}"
                 )
+        if "fit_ks_distance" in res:
+            facts.append(
+                f"lower edge {res['fit_window'][0] / res['v0']:.3g} v0, Kolmogorov-Smirnov "
+                f"distance {res['fit_ks_distance']:.2g}"
+            )
         if "lorentzian" in res:
             lz = res["lorentzian"]
             facts.append(
