@@ -45,6 +45,7 @@ from .params import MAX_DIGITS, ParameterError, check_digits
 
 __all__ = [
     "KINDS",
+    "NEGLIGIBLE_SHARE",
     "SLOW_SECONDS",
     "AffineLaw",
     "CostModel",
@@ -170,34 +171,73 @@ class TermLaw:
         return float(seconds) if np.ndim(seconds) == 0 else seconds
 
 
+NEGLIGIBLE_SHARE = 1e-6
+"""A :class:`TermLaw` term below this share of every fitted time is dropped (set to 0)."""
+
+_K_BOUNDS = (0.5, 3.0)
+
+
 def fit_term_law(rows: list[tuple[int, int, float]]) -> TermLaw:
     """Fit :class:`TermLaw` to ``(terms, dps, seconds)``: least squares in log seconds.
 
     The parameters are positive (fitted as logarithms, ``0.5 <= k <= 3``), so
-    the fit minimises the squared factors by which the law misses the measurements.
+    the fit minimises the squared factors by which the law misses the
+    measurements.  A fit reports only what the data determine: a first fit of
+    all five parameters is followed by a second in which a term (``c0``,
+    ``terms c1`` or ``e a dps^k``) that is below :data:`NEGLIGIBLE_SHARE` of
+    every measured time is dropped (set to exactly 0) and a ``k`` that sits at
+    a bound is fixed there.  Such a parameter lies on a direction the data do
+    not determine (its value would be whatever the last rounding of the linear
+    algebra leaves, and it differs between BLAS kernels); the law's predictions
+    do not depend on it.
 
     Examples
     --------
     >>> rows = [(n, d, 0.01 + n * 1e-8 * d**1.5) for n in (10, 100) for d in (30, 300, 3000)]
     >>> law = fit_term_law(rows)
-    >>> round(law.k, 3), round(law.c0, 6)
-    (1.5, 0.01)
+    >>> round(law.k, 3), round(law.c0, 6), law.e  # no per-call precision term in the data
+    (1.5, 0.01, 0.0)
     """
     from scipy.optimize import least_squares
 
     terms, dps, seconds = (np.array([r[i] for r in rows], dtype=float) for i in range(3))
+    names = ("c0", "c1", "a", "k", "e")
+    lower = {"c0": -60.0, "c1": -60.0, "a": -60.0, "k": _K_BOUNDS[0], "e": -60.0}
+    upper = {"c0": 5.0, "c1": 5.0, "a": 5.0, "k": _K_BOUNDS[1], "e": 30.0}
 
-    def law(p: np.ndarray) -> TermLaw:
-        c0, c1, a, e = np.exp(p[[0, 1, 2, 4]])
-        return TermLaw(float(c0), float(c1), float(a), float(p[3]), float(e))
+    def fit(fixed: dict[str, float]) -> TermLaw:
+        free = [n for n in names if n not in fixed]
 
-    def residual(p: np.ndarray) -> np.ndarray:
-        return np.log(law(p)(terms, dps) / seconds)
+        def law(p: np.ndarray) -> TermLaw:
+            values = dict(fixed)
+            for name, x in zip(free, p, strict=True):
+                values[name] = float(x) if name == "k" else float(np.exp(x))
+            return TermLaw(**values)
 
-    start = [math.log(min(seconds)) - 2, math.log(min(seconds / terms)) - 2, -20.0, 2.0, 0.0]
-    bounds = ([-60, -60, -60, 0.5, -60], [5, 5, 5, 3.0, 30])  # k in 0.5..3
-    fit = least_squares(residual, start, bounds=bounds, xtol=1e-12, ftol=1e-12, max_nfev=20000)
-    return law(fit.x)
+        def residual(p: np.ndarray) -> np.ndarray:
+            return np.log(law(p)(terms, dps) / seconds)
+
+        guess = {
+            "c0": math.log(min(seconds)) - 2,
+            "c1": math.log(min(seconds / terms)) - 2,
+            "a": -20.0,
+            "k": 2.0,
+            "e": 0.0,
+        }
+        start = [guess[n] for n in free]
+        bounds = ([lower[n] for n in free], [upper[n] for n in free])
+        out = least_squares(residual, start, bounds=bounds, xtol=1e-12, ftol=1e-12, max_nfev=20000)
+        return law(out.x)
+
+    first = fit({})
+    power = first.a * dps**first.k
+    total = first(terms, dps)
+    shares = {"c0": first.c0 / total, "c1": terms * first.c1 / total, "e": first.e * power / total}
+    fixed = {name: 0.0 for name, share in shares.items() if np.max(share) < NEGLIGIBLE_SHARE}
+    for bound in _K_BOUNDS:
+        if abs(first.k - bound) < 1e-6:
+            fixed["k"] = bound
+    return fit(fixed) if fixed else first
 
 
 @dataclass(frozen=True)

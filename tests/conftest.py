@@ -33,3 +33,26 @@ def ledger():
     mpmath.mp.dps = 15
     flint.ctx.default()
     return claims
+
+
+@pytest.hookimpl(tryfirst=True)  # before `-m` deselects: the ledger's tests count as slow
+def pytest_collection_modifyitems(config, items):
+    """Mark the ledger's tests slow; keep shared fixtures computed once under pytest-xdist.
+
+    Every test that uses the session's ``ledger`` (which checks every claim, tens of
+    seconds) is marked ``slow``, so the fast tier (``-m "not slow"``) leaves it out. Under
+    ``--dist loadgroup`` the ledger's tests run on one worker, and the tests of a module
+    with a module-scoped fixture stay on one worker together; all others are spread test
+    by test.
+    """
+    xdist = config.pluginmanager.hasplugin("xdist")
+    for item in items:
+        defs = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
+        # the suite's own fixtures (pytest's and plugins' have an empty baseid)
+        scopes = {name: fd[-1].scope for name, fd in defs.items() if fd and fd[-1].baseid}
+        if "ledger" in scopes:
+            item.add_marker(pytest.mark.slow)
+            if xdist:
+                item.add_marker(pytest.mark.xdist_group("ledger"))
+        elif xdist and any(scope != "function" for scope in scopes.values()):
+            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))

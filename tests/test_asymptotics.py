@@ -44,6 +44,7 @@ def test_tail_ratio_tends_to_one():
             assert mpmath.almosteq(gap, -mpmath.exp(-2 * x), rel_eps=1e-3)
 
 
+@pytest.mark.slow
 @given(st.integers(30, 120))
 @example(30)
 @example(120)

@@ -132,6 +132,7 @@ def _check(model, digits: int = 10) -> None:
     assert "Arb sign change" in enc.method
 
 
+@pytest.mark.slow
 @settings(max_examples=2, deadline=None)
 @given(
     d=st.sampled_from([2, 3, "2.5"]),
@@ -144,6 +145,7 @@ def test_uniform_to_one_enclosure_contains_sigma(d, lam, lo):
     _check(RandomRestitutionModel(d, lam, UniformLaw(lo, 1)))
 
 
+@pytest.mark.slow
 @settings(max_examples=1, deadline=None)
 @given(
     d=st.sampled_from([2, 3]),
@@ -164,6 +166,7 @@ def test_beta_one_one_is_uniform_zero_one():
     assert beta.lower <= uniform.upper and uniform.lower <= beta.upper
 
 
+@pytest.mark.slow
 @settings(max_examples=2, deadline=None)
 @given(
     d=st.sampled_from([2, 3, "1.5"]),
@@ -184,6 +187,7 @@ def test_finite_enclosure_contains_sigma(d, lam, rs, data):
     _check(RestitutionMixture(d, lam, rs, ws))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("d", "lam", "r"), [(3, 1, 0), (2, 0, "0.5"), ("2.5", "0.5", "0.9")])
 def test_point_masses_equal_eq_main(d, lam, r):
     """One value (or one value twice) in the finite law: the paper's sigma, Eq. (main)."""
@@ -193,6 +197,7 @@ def test_point_masses_equal_eq_main(d, lam, r):
         assert enc.contains(paper)
 
 
+@pytest.mark.slow
 def test_beta_law_certified_monotone_in_the_mean():
     """Beta(2, 3) has mean 2/5 < 3/5 = mean of Beta(3, 2): the certified sigmas are ordered."""
     low = sigma_enclosure(RandomRestitutionModel(2, 1, BetaLaw(2, 3)), digits=8)
@@ -256,6 +261,7 @@ def test_cli_finite_law_certified():
         assert lower <= root <= upper
 
 
+@pytest.mark.slow
 def test_cli_beta_law_certified():
     out = run("sigma", "--d", "2", "--lam", "1", "--r", "beta:2:3", "--digits", "8", "--certified")
     assert out.returncode == 0, out.stderr

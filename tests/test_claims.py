@@ -35,6 +35,7 @@ def test_ledger_covers_issue_claims():
         assert needed in ids
 
 
+@pytest.mark.slow
 def test_ledger_statuses(ledger):
     claims = ledger
     assert all(c.status in STATUSES for c in claims)

@@ -44,6 +44,7 @@ def test_within_is_exact(value, lo, hi, inside):
     assert sec8_models._within(mpmath.mpf(value), lo, hi) is inside
 
 
+@pytest.mark.slow
 def test_viscoelastic_claim_rests_on_the_cascade_measurement():
     """The claim is computed from the recorded cascade-3d-viscoelastic run (s13 brief)."""
     import mpmath

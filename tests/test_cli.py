@@ -67,6 +67,7 @@ def test_bad_input_exit_2_one_line(args, needle):
     assert out.stdout == ""
 
 
+@pytest.mark.slow
 def test_verify_json():
     out = run("verify", "--json")
     assert out.returncode == 0, out.stderr
@@ -88,6 +89,7 @@ def test_verify_json():
     assert by_id["sigma-hs-3d"]["status"] == "agrees"
 
 
+@pytest.mark.slow
 def test_verify_human_table():
     out = run("verify")
     assert out.returncode == 0, out.stderr
@@ -138,6 +140,7 @@ def test_phi_an_refusals(args, needle):
     assert needle in out.stderr and len(out.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_plot_list_and_render(tmp_path):
     out = run("plot", "--list")
     assert out.returncode == 0 and "sigma-vs-r" in out.stdout and "phi" in out.stdout
@@ -149,6 +152,7 @@ def test_plot_list_and_render(tmp_path):
     assert out.returncode == 2 and "figure = nope" in out.stderr
 
 
+@pytest.mark.slow
 def test_explore_save(tmp_path):
     target = tmp_path / "e.png"
     out = run("explore", "--d", "2", "--lam", "0", "--r", "0.3", "--save", str(target))
@@ -158,6 +162,7 @@ def test_explore_save(tmp_path):
     assert out.returncode == 2 and "d = 12" in out.stderr
 
 
+@pytest.mark.slow
 def test_bench_report_quick(tmp_path):
     target = tmp_path / "accuracy-cost.md"
     out = run("bench", "phi", "--quick", "--report", str(target))

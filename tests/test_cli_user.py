@@ -107,6 +107,7 @@ def test_help_names_hard_spheres_and_maxwell_molecules():
     assert "lam = 1 hard spheres" in text and "lam = 0 Maxwell molecules" in text
 
 
+@pytest.mark.slow
 # --------------------------------------- item 4: markup, width, --status ----
 def test_verify_escapes_markup_and_filters_by_status(ledger):
     out = run("verify", "--status", "disagrees", "--status", "qualified", env={"COLUMNS": "4000"})
@@ -122,6 +123,7 @@ def test_verify_escapes_markup_and_filters_by_status(ledger):
     assert not table_ids & {c.id for c in hidden}
 
 
+@pytest.mark.slow
 def test_prove_follows_the_terminal_width():
     out = run("prove", env={"COLUMNS": "90"})
     assert out.returncode == 0, out.stderr
@@ -250,6 +252,7 @@ def test_unwritable_out_is_one_line_exit_2(args):
     assert time.monotonic() - start < 30  # refused before the work
 
 
+@pytest.mark.slow
 def test_out_creates_folders_and_writes_svg(tmp_path):
     target = tmp_path / "new" / "dir" / "ms.svg"
     out = run("plot", "ms-sign-map", "--out", str(target))
@@ -281,6 +284,7 @@ def test_scenes_lists_description_and_typical_time():
         assert f"~{s.typical_seconds:.0f} s" in out.stdout, name
 
 
+@pytest.mark.slow
 def test_phi_in_two_dimensions_and_its_limits():
     # issue 15: `phi --d 2 --lam 1 --r 0 --x 0.5`; the wiring is checked against the Python
     # function (whose accuracy tests/test_cutoff_d.py checks by its residual), 1D output is

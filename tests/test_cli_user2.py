@@ -252,6 +252,7 @@ def run_cli(*args, cwd=None, env=None):
     )
 
 
+@pytest.mark.slow
 def test_simulation_figure_as_svg(tmp_path):
     scene = tmp_path / "c.toml"
     scene.write_text(
@@ -295,6 +296,7 @@ def test_write_result_writes_the_figure_as_svg(tmp_path):
     assert not (tmp_path / "b").exists()  # refused before anything is written
 
 
+@pytest.mark.slow
 def test_bins_figures_as_svg(tmp_path):
     from cascade_theory.sim.report import plot_result
     from cascade_theory.sim.run import simulate

@@ -23,6 +23,9 @@ from cascade_theory.sim.convergence import (
 
 X = np.array([50.0, 150, 400, 1200, 3000, 8000])
 
+# fits through scipy.optimize and numpy.linalg: rerun under another BLAS kernel in CI
+pytestmark = pytest.mark.machine
+
 
 @given(
     st.floats(2.0, 6.0),

@@ -43,6 +43,7 @@ def _cooling(d, lam, lines, **extra):
     return scene_from_dict(data)
 
 
+@pytest.mark.slow
 def test_3d_collapse_onto_phi_d():
     """A smaller run than the scene's: the collapse holds, and the 1D shape fits worse."""
     res = cascade.run(_cooling(3, 1, 60000))
@@ -51,6 +52,7 @@ def test_3d_collapse_onto_phi_d():
     assert res["phi_normalisation"] == "lam c / <mu^(lam/2)> = 2^-lam"
 
 
+@pytest.mark.slow
 def test_haff_slope_is_c_lam():
     """V^-lam grows like 2^-lam <mu^(lam/2)> t; a 10% error in c would be 20 times the tolerance."""
     res = cascade.run(_cooling(2, 1, 60000))

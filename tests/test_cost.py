@@ -18,6 +18,7 @@ from cascade_theory.cost import (
 from cascade_theory.params import ParameterError
 
 
+@pytest.mark.machine
 def test_fit_recovers_an_exact_power_law():
     # t = 3e-9 digits^2.2 exactly: the fit must return a and k to rounding
     digits = [100, 300, 1000, 4000]
@@ -121,6 +122,7 @@ def test_simulation_scales_with_the_work_relative_to_the_scene_file():
     )
 
 
+@pytest.mark.machine
 def test_calibration_fits_its_own_data_within_a_factor_two():
     # the stored fits against the stored measurements (the bench row checks fresh timings)
     import json

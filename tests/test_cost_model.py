@@ -22,6 +22,7 @@ from cascade_theory.cost import (
     digits_ceiling_text,
     fit_affine,
     fit_all,
+    fit_term_law,
     load_model,
     predict_seconds,
 )
@@ -34,6 +35,7 @@ def stored() -> dict:
     return json.loads(text)
 
 
+@pytest.mark.machine
 def test_fit_affine_recovers_an_exact_line():
     # t = 0.04 + 6e-7 w exactly (the cascade's shape): both parameters to rounding
     work = [1e4, 1e5, 3e5, 1e6]
@@ -41,6 +43,7 @@ def test_fit_affine_recovers_an_exact_line():
     assert law.c0 == pytest.approx(0.04, rel=1e-9) and law.rate == pytest.approx(6e-7, rel=1e-9)
 
 
+@pytest.mark.machine
 def test_fit_affine_weighs_relative_misses():
     # two runs at w = 0 (t = 0.01, 0.02) and two at w = 1000 (t = 10, 12): the line's value
     # at each w minimises sum (v/t - 1)^2, so v = sum(1/t) / sum(1/t^2) (by hand):
@@ -53,17 +56,54 @@ def test_fit_affine_weighs_relative_misses():
         fit_affine([1.0], [1.0])
 
 
+def _between(rows: list) -> list[tuple[float, float]]:
+    """The measured ``(terms, dps)`` points and the geometric midpoints of neighbouring ones."""
+    points = [(float(n), float(p)) for n, p, _ in rows]
+    mids = [(math.sqrt(a[0] * b[0]), math.sqrt(a[1] * b[1])) for a, b in itertools.pairwise(points)]
+    return points + mids
+
+
+@pytest.mark.machine
 def test_calibrate_round_trips_its_stored_fits():
-    # the stored fits are what calibrate's fitting gives on the stored measurements
+    # The stored fits are what calibrate's fitting gives on the stored measurements, compared
+    # where the fit determines them: its predictions at the measured points and between them.
+    # Two minimisers of the same least squares agree there to far better than the law misses
+    # the data; the tolerance is 1% of the fit's RMS log residual (0.18, 0.09 and 0.15 for
+    # the series, a_n and the saddle: 0.1-0.2% in seconds). A fit of the wrong loss (seconds
+    # instead of log seconds) or a dropped term moves the predictions by tens of percent.
     data = stored()
     refit = fit_all(data["terms"])
-    for kind, fit in data["fits"].items():
-        for name, value in fit.items():
-            assert refit[kind][name] == pytest.approx(value, rel=1e-6, abs=1e-30), (kind, name)
+    assert refit.keys() == data["fits"].keys()
+    for kind, rows in data["terms"].items():
+        law, then = TermLaw(**refit[kind]), TermLaw(**data["fits"][kind])
+        rms = math.sqrt(sum(math.log(then(n, p) / t) ** 2 for n, p, t in rows) / len(rows))
+        for n, p in _between(rows):
+            miss = math.log(law(n, p) / then(n, p))
+            assert miss == pytest.approx(0, abs=0.01 * rms), (kind, n, p)
+        # the parameters the data do not determine are dropped (exactly 0) or fixed at a
+        # bound of k in both, never compared as numbers that the last rounding leaves
+        for name in ("c0", "c1", "e"):
+            assert (refit[kind][name] == 0) == (data["fits"][kind][name] == 0), (kind, name)
     rows = data["sim"]["cascade"]["rows"]
     law = fit_affine([n * math.log(1 / v) for n, v, _ in rows], [t for *_, t in rows])
     assert dataclasses.asdict(law) == pytest.approx(data["sim"]["cascade"]["fit"], rel=1e-9)
     assert load_model().sims["cascade"] == AffineLaw(**data["sim"]["cascade"]["fit"])
+
+
+@pytest.mark.machine
+def test_term_fits_drop_what_the_data_do_not_determine():
+    # Synthetic data from c0 + n (c1 + a p^k) with no per-call precision term (e = 0) and k = 3
+    # (the upper bound): the fit drops e and fixes k at its bound; the rest it recovers.
+    rows = [(n, p, 0.004 + n * (7e-5 + 9e-11 * p**3)) for n in (2, 40, 400) for p in (20, 200, 900)]
+    law = fit_term_law(rows)
+    assert law.e == 0.0 and law.k == 3.0
+    assert (law.c0, law.c1, law.a) == pytest.approx((0.004, 7e-5, 9e-11), rel=1e-6)
+    # the stored series has no per-call constant (its share of every time was below 1e-6)
+    # and the saddle no per-call precision term, with k at its bound 3
+    fits = stored()["fits"]
+    assert fits["series"]["c0"] == 0.0
+    assert fits["saddle"]["e"] == 0.0 and fits["saddle"]["k"] == 3.0
+    assert all(v > 0 for v in fits["a_n"].values())  # every a_n term is determined
 
 
 def test_the_per_call_terms_are_present():

@@ -45,6 +45,7 @@ def test_normalisation_is_the_papers_in_1d(lam):
     assert sol.c == pytest.approx(2**-lam_f / lam_f, rel=1e-14)
 
 
+@pytest.mark.slow
 def test_haff_constant_in_3d_hard_spheres():
     # c = 2^-lam <mu^(lam/2)> / lam; <|cos theta|> = 1/2 in 3D, so c = 1/4 at lam = 1
     assert cd.solve_cutoff_d(1, 3, 0).c == pytest.approx(0.25, rel=1e-14)
@@ -88,6 +89,7 @@ def test_1d_deficit_is_not_a_power_law():
     assert slopes[1] > 1.5 * slopes[0]
 
 
+@pytest.mark.slow
 # ------------------------------------------------------ acceptance, d > 1 ----
 @pytest.mark.parametrize(("lam", "d", "r"), [(1, 3, 0), ("1/2", 2, "1/2")])
 def test_verified_solution(lam, d, r):
@@ -97,6 +99,7 @@ def test_verified_solution(lam, d, r):
     assert cd.phi_d(0, lam, d, r) == 1
 
 
+@pytest.mark.slow
 def test_residual_at_20_points_independent_of_the_verification():
     # 20 points spread over x (not those of the built-in check), mpmath quadrature
     # over Eq. (g) on the interpolant
@@ -106,6 +109,7 @@ def test_residual_at_20_points_independent_of_the_verification():
     assert worst <= 1e-8
 
 
+@pytest.mark.slow
 def test_residual_has_power():
     # a relative perturbation of 1e-6 of the nodal values must show in the residual
     sol = cd.solve_cutoff_d(1, 3, 0)
@@ -142,6 +146,25 @@ def test_large_and_small_x_forms_measured_3d():
     # amplitude C: the alpha-gain source integral over the whole solution, a
     # different functional of the solution than omega near x = 0
     assert abs(A.small_amplitude_predicted / A.small_amplitude - 1) < 1e-4
+
+
+@pytest.mark.slow
+def test_tail_rate_below_hard_spheres():
+    # lam = 1/2, d = 2, r = 1/2 (p = 1/4): a = K Gamma(nu) (K lam (1 - p^2)/2)^-nu / B(nu, (d-1)/2)
+    # with K = 2^lam, nu = (lam + 1)/2 (docs/cooling.md, Sec. 2), evaluated here in mpmath at
+    # 30 digits: 1.655546688922...; the lam inside the bracket is a factor lam^-nu = 1.68 here,
+    # invisible at lam = 1. The solved phi_d's own tail, (ln psi e^(K y))' y^nu extrapolated in
+    # y^-nu, must approach it: at lam = 1/2 the extrapolation leaves a 0.5% correction of higher
+    # order (y^-2nu is not far from y^-nu), hence the 2% tolerance.
+    with mpmath.workdps(30):
+        lam, d, p = mpmath.mpf(1) / 2, 2, mpmath.mpf(1) / 4
+        K, nu = 2**lam, (lam + 1) / 2
+        a = K * mpmath.gamma(nu) * (K * lam * (1 - p**2) / 2) ** -nu / mpmath.beta(nu, (d - 1) / 2)
+    assert cd.tail_rate(0.5, 2.0, 0.25) == pytest.approx(float(a), rel=1e-13)
+    A = cd.measure_asymptotics("1/2", 2, "1/2")
+    assert A.tail_rate == pytest.approx(float(a), rel=1e-13)
+    assert abs(A.tail_rate_extrapolated / float(a) - 1) < 0.02
+    assert abs(A.nu_measured - 0.75) < 0.01  # the exponent of y in the tail rate's decay
 
 
 def test_small_x_power_formula():

@@ -25,6 +25,7 @@ def _acceptance(sol: cd.CutoffSolution) -> None:
     assert sol.error <= 1e-10
 
 
+@pytest.mark.slow
 # ------------------------------------------------- the corners that failed ----
 @pytest.mark.parametrize("d", [2, 3])
 def test_corner_lam_quarter_r_09_verifies(d):
@@ -35,6 +36,7 @@ def test_corner_lam_quarter_r_09_verifies(d):
     assert cd.phi_d(0, "1/4", d, "9/10") == 1
 
 
+@pytest.mark.slow
 def test_corner_lam_tenth_verifies():
     # raised VerificationError (residual 4e-3 at 2 x_min): the event rule stopped at the mu
     # where the alpha gain reaches x ~ 1, but for lam = 1/10 omega saturates only near
@@ -45,6 +47,7 @@ def test_corner_lam_tenth_verifies():
     assert abs(res) <= 1e-8 and err <= 1e-8
 
 
+@pytest.mark.slow
 def test_residual_at_independent_points_of_the_hardest_verified_corner():
     # 20 points not those of the built-in check (which uses [2 y_min, Y/1.2] in y)
     sol = cd.solve_cutoff_d("1/4", 2, "19/20")
@@ -54,6 +57,7 @@ def test_residual_at_independent_points_of_the_hardest_verified_corner():
     assert worst <= 1e-8
 
 
+@pytest.mark.slow
 # ------------------------------------------------------------------ the grid ----
 @settings(max_examples=4)  # each new grid point is a 5-20 s solve
 @given(
@@ -111,6 +115,7 @@ def _refused(lam, d, r) -> bool:
     return in_corner and not (lam >= Fraction(1, 10) and r <= Fraction(19, 20))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("lam", "d", "r"), CORNER_ACCEPTED)
 def test_corner_points_verify_with_refined_outer_panels(lam, d, r):
     assert not _refused(lam, d, r)
@@ -128,6 +133,7 @@ def _params_setup(lam, d, r):
     return P, cd._setup(P)
 
 
+@pytest.mark.slow
 def test_half_unit_outer_panels_do_not_resolve_the_corner():
     # the bug: 1/2-wide outer panels, 28 against 20 nodes, (1/10, 2D, 19/20); the check
     # that now refines them must see it (difference far above 10^-MAX_DIGITS_D)
@@ -137,6 +143,7 @@ def test_half_unit_outer_panels_do_not_resolve_the_corner():
     assert cd.solve_cutoff_d("1/10", 2, "19/20").outer_width < 0.5
 
 
+@pytest.mark.slow
 def test_corner_value_is_the_limit_of_the_refinement():
     # the refined solution against one on outer panels half as wide again, 36 nodes:
     # a finer discretisation of the same equation agrees to 1e-10
@@ -168,6 +175,7 @@ def test_refusal_is_the_rest_of_the_corner(lam, r, d):
     assert ("0 <= r <= 19/20" if name == "r" else "1/10 <= lam") in str(info.value)
 
 
+@pytest.mark.slow
 def test_refusal_is_only_the_corner():
     # the rectangle lam < 1/4, r >= 9/10 is unchanged; inside it lam >= 1/10, r <= 19/20
     # is solved (above) and its edges outside it are solved: lam = 1/4, and r = 4/5
@@ -194,6 +202,7 @@ PINNED = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("lam", "d", "r", "x", "ref", "deficit"), PINNED)
 def test_grid_values_unchanged_by_the_refinement(lam, d, r, x, ref, deficit):
     value = (cd.one_minus_phi_d if deficit else cd.phi_d)(x, lam, d, r)
@@ -201,6 +210,7 @@ def test_grid_values_unchanged_by_the_refinement(lam, d, r, x, ref, deficit):
     assert cd.solve_cutoff_d(lam, d, r).outer_width == 0.5
 
 
+@pytest.mark.slow
 # ----------------------------------------------------------- asymptotics ----
 @pytest.mark.parametrize(("d", "a"), [(2, 4 / 3), (3, 8 / 3)])
 def test_tail_rate_extrapolated_hard_spheres(d, a):

@@ -54,6 +54,7 @@ def test_tutorial_names_the_misprint_row_correctly():
     assert words.index(ordinal) + 1 == position[0]
 
 
+@pytest.mark.slow
 def test_tutorial_documents_every_result_key():
     from cascade_theory.sim.run import simulate
 

@@ -107,6 +107,7 @@ def test_jackknife_error_of_a_binomial_ratio_matches_the_binomial_sd():
     assert np.median(err) == pytest.approx(expected, rel=0.15)  # 20 groups: about 16% scatter
 
 
+@pytest.mark.slow
 def test_tabulated_phi_agrees_with_the_solution_between_the_nodes():
     sol = solve_cutoff_d(Fraction(1, 2), 2, 0)
     phi = tabulated_phi(Fraction(1, 2), 2, 0)
@@ -114,6 +115,7 @@ def test_tabulated_phi_agrees_with_the_solution_between_the_nodes():
     assert max(abs(float(phi(np.array([x]))[0]) - float(sol.phi(x))) for x in xs) < 1e-4
 
 
+@pytest.mark.slow
 def test_fit_recovers_V_and_phi_1_needs_another_V(phi2, phi1):
     """On one window the two shapes differ by less than 0.01 (so the shape alone cannot tell
     them apart at the measured noise); what tells them apart is the scale V: phi_1 needs a V

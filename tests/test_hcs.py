@@ -7,6 +7,7 @@ Eq. (rule) with sympy (moment equations close for lam = 0); Haff's law T ~ t^(-2
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 
@@ -29,6 +30,7 @@ from cascade_theory.sim.hcs import (
     main,
     maxwellian_state,
     run,
+    scaled_density,
     tail_fit,
 )
 from cascade_theory.sim.provenance import current_provenance
@@ -113,6 +115,41 @@ def test_haff_exponent_interval_covers_two_over_lam():
     assert not lo <= 2.2 <= hi
 
 
+def _gaussian_shell_mass(a: float, b: float, d: int) -> float:
+    """int_a^b of F(c) = pi^(-d/2) e^(-c^2) over the shell a < |c| < b (closed forms)."""
+    if d == 2:  # 2 pi c e^(-c^2) / pi
+        return math.exp(-a * a) - math.exp(-b * b)
+
+    def cdf(c):  # d = 3: (4/sqrt(pi)) int c^2 e^(-c^2) dc
+        return math.erf(c) - 2 / math.sqrt(math.pi) * c * math.exp(-c * c)
+
+    return cdf(b) - cdf(a)
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_scaled_frame_of_a_maxwellian_is_the_unit_gaussian(d):
+    # c = |v| / v_T with v_T^2 = 2 <v^2> / d (the HCS scaling, docs/cooling.md): on any gas
+    # <c^2> = d/2 exactly, and on a Maxwellian F(c) = pi^(-d/2) e^(-c^2) (int F d^d c = 1).
+    # With v_T^2 = <v^2>/d instead, <c^2> = d and the histogram misses the Gaussian's shell
+    # masses by tens of standard errors.
+    frame = CoolingFrame(maxwellian_state(PaperModel(d, 1.0, 0.0), 40000, 11))
+    c = frame.scaled()
+    assert np.mean(c**2) == pytest.approx(d / 2, rel=1e-12)
+    counts = np.histogram(c, C_EDGES)[0]
+    x, F = scaled_density(counts, d)
+    mass = np.array([_gaussian_shell_mass(a, b, d) for a, b in itertools.pairwise(C_EDGES)])
+    expected = mass * c.size
+    keep = expected > 200
+    assert np.count_nonzero(keep) >= 8
+    z = (counts[keep] - expected[keep]) / np.sqrt(expected[keep])  # Poisson standard errors
+    assert np.max(np.abs(z)) < 4.5, z  # 4.5 sigma over about 20 bins: a false alarm ~ 1e-4
+    # F is the density per unit d-volume: at the bin nearest c = 1/2 it is the Gaussian's
+    # (bin-averaged over the shell, within the bin's Poisson error)
+    k = int(np.argmin(np.abs(x - 0.5)))
+    shell = 2 * math.pi ** (d / 2) / math.gamma(d / 2) * (C_EDGES[k + 1] ** d - C_EDGES[k] ** d) / d
+    assert F[k] == pytest.approx(mass[k] / shell, rel=5 / math.sqrt(expected[k]))
+
+
 def test_haff_law_for_lam_one_half_is_a_straight_line_in_t():
     # Eq. (haff) for lam = 1/2: T^(-1/4) grows linearly in physical time (T ~ t^-4)
     frame = CoolingFrame(maxwellian_state(PaperModel(3, 0.5, 0.3), 10000, 2))
@@ -157,6 +194,7 @@ def test_physical_time_follows_haff_in_the_scaled_frame():
     assert fit["m_ci"][0] <= 2 <= fit["m_ci"][1]
 
 
+@pytest.mark.machine
 @pytest.mark.parametrize("lam", [1.0, 0.5])
 def test_haff_fit_on_a_chunked_series(lam):
     # What CoolingFrame records: chunks of frame time 1, each starting at the frame
@@ -192,6 +230,7 @@ def _exponential_tail_counts(d, A, b, blocks=10, n=200000, seed=9):
     )
 
 
+@pytest.mark.machine
 def test_tail_fit_recovers_an_exponential_and_excludes_b_off_by_ten_percent():
     fit = tail_fit(_exponential_tail_counts(2, 3.0, 1.0, n=1000000), 2, 1.0)
     window = fit["windows"][0]
@@ -208,6 +247,7 @@ def test_moment_scale_and_ks_distance():
     assert ks_distance(a, a) == 0.0
 
 
+@pytest.mark.slow
 def test_crossover_leaves_the_cutoff_form_then_joins_the_hcs():
     scene = scene_from_dict(
         {

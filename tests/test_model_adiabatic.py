@@ -19,6 +19,7 @@ def test_constant_law_reproduces_eq_main():
     assert mpmath.nstr(value, 20) == mpmath.nstr(sigma(3, 1, "0.5", digits=20), 20)
 
 
+@pytest.mark.slow
 def test_viscoelastic_local_exponent_falls_with_speed():
     """Faster impacts are more inelastic: sigma(v) decreases, from d + 2 + lam as v -> 0."""
     law = ViscoelasticLaw("0.2")

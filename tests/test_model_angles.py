@@ -18,6 +18,7 @@ from cascade_theory.params import ParameterError
 ONE = FunctionAngleLaw(lambda mu: 1, lambda mu: np.ones_like(mu), 1.0, "1")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("d", "lam", "r"), [(3, 1, 0), (2, 0, "0.5"), ("2.5", "0.5", "0.9")])
 def test_uniform_weight_reproduces_eq_main(d, lam, r):
     """w = 1: Eq. (main) to all 30 digits (mu^0), and to 20 digits through the quadrature."""

@@ -144,6 +144,7 @@ def test_bad_mixture_input():
         sigma(PaperModel(2, 1, 0), 1, digits=15)
 
 
+@pytest.mark.slow
 @settings(max_examples=5)
 @given(
     st.fractions(min_value=Fraction(6, 5), max_value=8, max_denominator=20),

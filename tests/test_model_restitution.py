@@ -31,6 +31,7 @@ def test_point_mass_reproduces_eq_main(d, lam, r):
     assert mpmath.nstr(sigma(m, digits=30), 30) == mpmath.nstr(sigma(d, lam, r, digits=30), 30)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "law", [UniformLaw(0, "0.8"), UniformLaw("0.3", "0.5"), BetaLaw(2, 3), BetaLaw("0.5", "1.5")]
 )
@@ -59,6 +60,7 @@ def test_finite_law_two_points_brackets():
     assert sigma(3, 1, 0, digits=15) < mix < sigma(3, 1, "0.8", digits=15)
 
 
+@pytest.mark.slow
 @settings(max_examples=3)
 @given(
     d=st.sampled_from([2, 3, "1.5"]),
@@ -86,6 +88,7 @@ def test_one_dimension_exact():
         assert abs(value - mpmath.mpf("2.5")) < mpmath.mpf(10) ** -24
 
 
+@pytest.mark.slow
 def test_monotone_in_the_law():
     """sigma increases as the law moves up (certified by Arb on a grid of uniform laws)."""
     for d, lam in ((3, 1),):
@@ -106,6 +109,7 @@ def test_quasi_elastic_limit_uses_the_mean():
         assert abs(sigma(m, digits=20) - predicted) < 1e-10
 
 
+@pytest.mark.slow
 def test_beta_law_exponent_between_bounds_and_certified():
     """Beta laws now have an Arb root function (end pieces + acb.integral): certified."""
     m = RandomRestitutionModel(2, 0, BetaLaw(2, 3))

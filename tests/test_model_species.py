@@ -167,10 +167,19 @@ def test_null_vector_of_the_quadrature_tail_matrix():
         assert max(abs(x) for x in M2 * mpmath.matrix(A)) > mpmath.mpf(10) ** -9
 
 
-def test_mpmath_and_arb_transfer_matrices_agree():
+@pytest.mark.parametrize(
+    "masses",
+    [
+        [1, 10],
+        # m_0 = r m_1 (r = 1/2): c_01 = (m_0 - r m_1)/(m_0 + m_1) = 0, the projectile left at
+        # rest, whose entry the mpmath path takes by Gauss's sum and Arb by its own Gauss sum
+        [1, 2],
+    ],
+)
+def test_mpmath_and_arb_transfer_matrices_agree(masses):
     import flint
 
-    m = SpeciesMixture(3, 1, "0.5", [1, 10], ["0.3", "0.7"], [1, 2])
+    m = SpeciesMixture(3, 1, "0.5", masses, ["0.3", "0.7"], [1, 2])
     with mpmath.workdps(40):
         T = m.transfer_matrix_mp(mpmath.mpf("1.4"))
         with arb_workdps(40):

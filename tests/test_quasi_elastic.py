@@ -124,6 +124,7 @@ near_one = st.integers(min_value=1, max_value=14).map(lambda k: 1 + Fraction(1, 
 dims_any = st.one_of(st.fractions(min_value=1, max_value=30, max_denominator=1000), near_one)
 
 
+@pytest.mark.slow
 @given(
     dims_any,
     st.fractions(min_value=0, max_value=1, max_denominator=100),

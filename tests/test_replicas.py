@@ -95,6 +95,7 @@ def _cli(*args, **kw):
     )
 
 
+@pytest.mark.slow
 def test_cli_replicas_json_and_out(tmp_path):
     out = _cli("simulate", QUICK, "--replicas", "2", "--workers", "2", "--json", "--out",
                str(tmp_path / "ens"))  # fmt: skip

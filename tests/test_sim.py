@@ -105,6 +105,7 @@ def test_ensemble_through_the_executor():
     assert rows[0] == again  # same seed, same numbers, whichever process ran it
 
 
+@pytest.mark.slow
 def test_cli_simulate_json_and_out(tmp_path):
     out = subprocess.run(
         [
@@ -148,6 +149,7 @@ def quick_validation(tmp_path_factory):
     return folder, path.read_text(), data
 
 
+@pytest.mark.slow
 def test_validate_quick_writes_report(quick_validation):
     """Every quick row's own 95% interval covers Eq. (main), with a known systematic."""
     folder, text, data = quick_validation
@@ -164,6 +166,7 @@ def test_validate_quick_writes_report(quick_validation):
         assert "| yes |" in row, row
 
 
+@pytest.mark.slow
 def test_quick_validation_has_provenance(quick_validation):
     from cascade_theory.sim.provenance import stale_reasons
 
@@ -172,6 +175,8 @@ def test_quick_validation_has_provenance(quick_validation):
     assert stale_reasons(data["_provenance"], names) == []
 
 
+@pytest.mark.slow
+@pytest.mark.machine
 def test_quick_validation_agrees_with_the_stored_evidence(quick_validation):
     """The quick scenes rerun now against cascade_theory/data/validation.json.
 
@@ -263,6 +268,7 @@ def test_bins_scene_refusals():
         run_bins(s)
 
 
+@pytest.mark.slow
 def test_bins_monte_carlo_conserves_and_agrees_with_deterministic():
     from cascade_theory.sim.bins import cooling_run, cooling_run_mc
 

@@ -263,6 +263,7 @@ def gas_exponent(r, particles=10000, rate=3e-4):
     return res["sigma_estimate"], res["sigma_sem"]
 
 
+@pytest.mark.slow
 def test_gas_tail_exponent_tells_r_apart_by_eq_main():
     """The driven 2D Maxwell gas's exponent is nearest Eq. (main) at its own r.
 

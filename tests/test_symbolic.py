@@ -45,6 +45,7 @@ def test_equality_sets_of_the_inequalities():
     assert ok and set(zeros) == {"t = 0", "p = 0", "p = 1"}
 
 
+@pytest.mark.slow
 # -- the suite -------------------------------------------------------------------
 def test_every_derivation_is_established():
     results = prove_all()
@@ -83,6 +84,7 @@ def test_ledger_carries_the_suite(ledger):
     assert claims["sym-sigma-1d-derivation"].status == "agrees"
 
 
+@pytest.mark.slow
 def test_cli_prove_json():
     out = subprocess.run(
         [sys.executable, "-m", "cascade_theory", "prove", "--json"],

@@ -66,7 +66,8 @@ def apply_mutation(repo: Path, mutation: dict) -> None:
 def run_tests(repo: Path, tests: list[str], timeout: float) -> dict:
     """Run ``pytest -x`` on ``tests`` inside ``repo``; returns outcome, first failure, time."""
     env = {**os.environ, "PYTHONPATH": str(repo), "NUMBA_CACHE_DIR": str(repo / ".numba")}
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
+    # one process (-n 0): under pytest-xdist a stop at the first failure exits with 2
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-n", "0", "-p", "no:cacheprovider", *tests]
     start = time.perf_counter()
     try:
         done = subprocess.run(
@@ -81,7 +82,7 @@ def run_tests(repo: Path, tests: list[str], timeout: float) -> dict:
         return {"outcome": "timeout", "first_failure": None, "seconds": timeout}
     seconds = time.perf_counter() - start
     failed = re.findall(r"^FAILED (\S+)", done.stdout, flags=re.M)
-    outcome = {0: "survived", 1: "caught"}.get(done.returncode, "error")
+    outcome = "caught" if failed else {0: "survived", 1: "caught"}.get(done.returncode, "error")
     tail = done.stdout.strip().splitlines()[-1:] if done.stdout.strip() else [done.stderr[-300:]]
     return {
         "outcome": outcome,
