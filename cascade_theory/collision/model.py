@@ -93,6 +93,44 @@ class CollisionModel(abc.ABC):
     def as_dict(self) -> dict:
         """The model's parameters as JSON-ready values (exact numbers as strings)."""
 
+    #: The engines of :data:`cascade_theory.sim.run.ENGINES` that can run this model
+    #: (``"cascade"``, ``"gas"``, ``"bins"``); an engine asks, it never checks the class.
+    engines: frozenset[str] = frozenset({"cascade"})
+
+    @property
+    def certifiable(self) -> bool:
+        """Whether the model has an Arb root function, so that its exponent can be certified.
+
+        Decided without evaluating anything: a model certifies when it overrides
+        :meth:`root_function_arb` (or says otherwise by overriding this property).
+
+        Examples
+        --------
+        >>> from cascade_theory.collision import PaperModel
+        >>> PaperModel(3, 1, 0).certifiable
+        True
+        """
+        return type(self).root_function_arb is not CollisionModel.root_function_arb
+
+    def paper_reduction(self) -> CollisionModel | None:
+        """The paper's model this one equals exactly (degenerate parameters), or None.
+
+        A restitution law concentrated at one ``r``, an angle law ``w = 1``, one
+        species: each is the paper's model and must give its exponent to every
+        digit (the conformance battery checks it).
+        """
+        return None
+
+    def text(self) -> str:
+        """The model in its text form, read back by :func:`cascade_theory.collision.parse_model`.
+
+        Raises
+        ------
+        NotImplementedError
+            The model has no registered text form.
+        """
+        raise NotImplementedError(f"{type(self).__name__} has no text form")
+
     @property
     def extra_digits(self) -> int:
         """Digits the model's root function loses to cancellation (added by the solver)."""
