@@ -46,9 +46,9 @@ import flint
 import mpmath
 import numpy as np
 
-from .collision import CollisionModel, PaperModel
+from .collision import CollisionModel, PaperModel, is_law_text, is_model, model_from_options
 from .float_start import bracket_root, hyp2f1_near_one
-from .params import ParameterError, Params, check_digits, exact, warn_inexact
+from .params import ParameterError, Params, check_digits, exact, parse_exact, warn_inexact
 from .precision import (
     VerificationError,
     arb_workdps,
@@ -526,26 +526,46 @@ def _slope_loss(slope: mpmath.mpf | None) -> int:
 
 
 def _params(d: object, lam: object, r: object) -> Params:
-    return d if isinstance(d, Params) else Params(d, lam, r)
+    if isinstance(d, Params):
+        return d
+    d, lam, r = (parse_exact(x, n) if isinstance(x, str) else x for x, n in _named(d, lam, r))
+    return Params(d, lam, r)
+
+
+def _named(d: object, lam: object, r: object) -> tuple:
+    return ((d, "d"), (lam, "lam"), (r, "r"))
+
+
+def _names_model(lam: object, r: object) -> bool:
+    """Whether ``(lam, r)`` spell a model other than the paper's: a law of ``r``, ``lam < 0``."""
+    if is_law_text(r):
+        return True
+    try:
+        return parse_exact(lam, "lam") < 0
+    except ParameterError:
+        return False  # Params names the bad value
 
 
 def _resolve(d: object, lam: object, r: object) -> tuple[CollisionModel, Params | None]:
     """The collision model of the arguments and, for the paper's model, its Params.
 
-    ``(d, lam, r)`` and ``Params`` mean the paper's model; a
-    :class:`~cascade_theory.collision.CollisionModel` in place of ``d`` (with
-    ``lam`` and ``r`` left out) means that model.  ``Params`` is None for any
-    model other than the paper's: those take the general quadrature path.
+    ``(d, lam, r)`` and ``Params`` mean the paper's model, or the model they
+    spell (a law of ``r`` such as ``"uniform:0.6:0.95"``, ``lam < 0``: read by
+    :func:`~cascade_theory.collision.model_from_options`, as the CLI reads
+    them); a collision model in place of ``d`` (with ``lam`` and ``r`` left
+    out) means that model.  ``Params`` is None for any model other than the
+    paper's: those take the general path.
     """
-    if isinstance(d, CollisionModel):
+    if is_model(d):
         for name, value in (("lam", lam), ("r", r)):
             if value is not None:
                 raise ParameterError(
                     name, value, "None when a collision model is given", "the model holds it"
                 )
-        if isinstance(d, PaperModel):
-            return d, d.params
-        return d, None
+        return d, (d.params if d.paper_reduction() is d else None)
+    if not isinstance(d, Params) and _names_model(lam, r):
+        model = model_from_options(d, lam, r)
+        return model, (model.params if model.paper_reduction() is model else None)
     P = _params(d, lam, r)
     return PaperModel(P), P
 

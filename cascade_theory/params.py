@@ -45,6 +45,7 @@ __all__ = [
     "check_digits",
     "exact",
     "float_digits",
+    "parse_exact",
     "warn_inexact",
 ]
 
@@ -382,3 +383,41 @@ class Params:
     def q(self) -> Fraction:
         """Collision parameter ``q = 1 - p`` (Eq. (rule-1d))."""
         return 1 - self.p
+
+
+_SUM = re.compile(r"(?<=[0-9.])\s*([+-])\s*(?=[0-9.])")
+
+
+def parse_exact(text: object, name: str) -> Fraction:
+    """Read a number exactly: a decimal, a ratio ``a/b``, or a sum such as ``1-1e-50``.
+
+    ``"1-1e-50"`` is ``Fraction(1) - Fraction("1e-50")`` exactly, which writes
+    ``r`` near 1 without counting nines; a sign after an exponent's ``e``
+    belongs to the exponent.
+
+    Examples
+    --------
+    >>> parse_exact("1-1e-50", "r") == 1 - Fraction(1, 10**50)
+    True
+    >>> parse_exact("1/2+1e-3", "r")
+    Fraction(501, 1000)
+    >>> parse_exact("0.7", "r")
+    Fraction(7, 10)
+    """
+    if not isinstance(text, str):
+        return exact(text, name)
+    parts = _SUM.split(text.strip())
+    if len(parts) == 1:
+        return exact(parts[0], name)
+    try:
+        value = exact(parts[0], name)
+        for sign, term in zip(parts[1::2], parts[2::2], strict=True):
+            value += exact(term, name) if sign == "+" else -exact(term, name)
+    except ParameterError:
+        raise ParameterError(
+            name,
+            text,
+            "an exact number: a decimal, a ratio a/b or a sum such as 1-1e-50",
+            kind="type",
+        ) from None
+    return value

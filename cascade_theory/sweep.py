@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import multiprocessing
 import os
-import re
 import threading
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
@@ -32,7 +31,7 @@ from fractions import Fraction
 
 import mpmath
 
-from .params import ParameterError, Params, check_digits, exact
+from .params import ParameterError, Params, check_digits, parse_exact
 
 __all__ = [
     "grid_points",
@@ -46,44 +45,6 @@ __all__ = [
     "stop_pool",
     "sweep_sigma",
 ]
-
-
-_SUM = re.compile(r"(?<=[0-9.])\s*([+-])\s*(?=[0-9.])")
-
-
-def parse_exact(text: object, name: str) -> Fraction:
-    """Read a number exactly: a decimal, a ratio ``a/b``, or a sum such as ``1-1e-50``.
-
-    ``"1-1e-50"`` is ``Fraction(1) - Fraction("1e-50")`` exactly, which writes
-    ``r`` near 1 without counting nines; a sign after an exponent's ``e``
-    belongs to the exponent.
-
-    Examples
-    --------
-    >>> parse_exact("1-1e-50", "r") == 1 - Fraction(1, 10**50)
-    True
-    >>> parse_exact("1/2+1e-3", "r")
-    Fraction(501, 1000)
-    >>> parse_exact("0.7", "r")
-    Fraction(7, 10)
-    """
-    if not isinstance(text, str):
-        return exact(text, name)
-    parts = _SUM.split(text.strip())
-    if len(parts) == 1:
-        return exact(parts[0], name)
-    try:
-        value = exact(parts[0], name)
-        for sign, term in zip(parts[1::2], parts[2::2], strict=True):
-            value += exact(term, name) if sign == "+" else -exact(term, name)
-    except ParameterError:
-        raise ParameterError(
-            name,
-            text,
-            "an exact number: a decimal, a ratio a/b or a sum such as 1-1e-50",
-            kind="type",
-        ) from None
-    return value
 
 
 def parse_axis(text: str, name: str) -> list[Fraction]:

@@ -9,18 +9,36 @@
 * :mod:`.restitution`: ``r`` uniform or Beta distributed (:class:`RandomRestitutionModel`);
 * :mod:`.angles`: impact-angle laws ``w(mu)`` (:class:`AngleModel`);
 * :mod:`.soft`: soft potentials ``-1 < lam < 0`` (:class:`SoftPotentialModel`);
-* :mod:`.impact`: quadrature over Eq. (g) for any integrand in ``mu``.
+* :mod:`.impact`: quadrature over Eq. (g) for any integrand in ``mu``;
+* :mod:`.species`: species mixtures (:class:`SpeciesMixture`);
+* :mod:`.registry`: the one reader of model text (:func:`parse_model`,
+  :func:`model_from_options`, a scene's table) and the law registry
+  (:func:`register_law`).
+
+Consumers ask a model what it can do (``engines``, ``kernel(engine)``,
+``certifiable``, ``paper_reduction()``, ``text()``); none checks its class.
 
 A new collision model is a new module here with a subclass of
-:class:`CollisionModel`.
+:class:`CollisionModel`; a new law of ``r`` is one :func:`register_law` call.
 """
 
 from .angles import AngleModel, FunctionAngleLaw, PowerAngleLaw
 from .averages import mean_mu_power, mean_mu_power_mp, mean_rate_weight
 from .impact import impact_average_mp
 from .mixture import RestitutionMixture
-from .model import CollisionModel
+from .model import CollisionModel, is_model
 from .paper import PaperModel
+from .registry import (
+    is_law_text,
+    law_names,
+    model_from_options,
+    model_from_table,
+    parse_angle,
+    parse_law,
+    parse_model,
+    register_law,
+    unregister_law,
+)
 from .restitution import (
     BetaLaw,
     PointLaw,
@@ -43,6 +61,7 @@ from .rule import (
     stretching_expressions,
 )
 from .soft import SoftPotentialModel, main_root_arb, main_root_mp
+from .species import SpeciesMixture
 
 __all__ = [
     "AngleModel",
@@ -55,6 +74,7 @@ __all__ = [
     "RandomRestitutionModel",
     "RestitutionMixture",
     "SoftPotentialModel",
+    "SpeciesMixture",
     "UniformLaw",
     "alpha",
     "alpha_np",
@@ -63,6 +83,9 @@ __all__ = [
     "beta_np",
     "collision_symbols",
     "impact_average_mp",
+    "is_law_text",
+    "is_model",
+    "law_names",
     "m_s",
     "m_s_arb",
     "main_root_arb",
@@ -70,9 +93,16 @@ __all__ = [
     "mean_mu_power",
     "mean_mu_power_mp",
     "mean_rate_weight",
+    "model_from_options",
+    "model_from_table",
+    "parse_angle",
+    "parse_law",
+    "parse_model",
     "parse_restitution",
     "post_collision",
     "rate_weight",
+    "register_law",
     "restitution_model",
     "stretching_expressions",
+    "unregister_law",
 ]

@@ -153,6 +153,26 @@ class AngleModel(CollisionModel):
             raise NotImplementedError("no Arb root function for a user angle law")
         return main_root_arb(s, self.d, self.lam_eff, self.p)
 
+    @property
+    def certifiable(self) -> bool:  # type: ignore[override]
+        """A power law has Eq. (main) at ``lam + 2k`` in Arb; a user function has none."""
+        return self.lam_eff is not None
+
+    def options(self) -> dict[str, str]:
+        """``d``, ``lam``, ``r`` and ``angle=power:K`` (a user function has no text)."""
+        if not isinstance(self.law, PowerAngleLaw):
+            raise NotImplementedError("a user angle function has no text form")
+        out = {"d": str(self.d), "lam": str(self.lam), "r": str(self.r)}
+        return out | {"angle": f"power:{self.law.k}"}
+
+    def paper_reduction(self) -> CollisionModel | None:
+        """The paper's model for ``w = mu^0 = 1`` and ``0 <= lam <= 1``."""
+        from .paper import PaperModel
+
+        if isinstance(self.law, PowerAngleLaw) and self.law.k == 0 and 0 <= self.lam <= 1:
+            return PaperModel(self.d, self.lam, self.r)
+        return None
+
     def event_average_mp(self, fn: Callable) -> mpmath.mpf:
         """``<w(mu) mu^(lam/2) fn(alpha, beta)>`` over Eq. (g) by quadrature."""
         p, lam = to_mpf(self.p), to_mpf(self.lam)

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..params import ParameterError, exact
 from ..precision import to_arb
-from .model import CollisionModel
+from .model import CollisionModel, gas_runs, gas_view
 from .paper import PaperModel
 from .rule import alpha_np, beta_np
 from .soft import main_root_arb
@@ -138,6 +138,32 @@ class RestitutionMixture(CollisionModel):
     def mean_rate(self) -> float:
         """``<mu^(lam/2)>``: the rate does not depend on ``r``."""
         return self.components[0].mean_rate()
+
+    @property
+    def engines(self) -> frozenset[str]:  # type: ignore[override]
+        """The cascade; the gas for integer ``d`` and ``0 <= lam <= 1``."""
+        gas = {"gas"} if gas_runs(self.d, self.lam) else set()
+        return frozenset({"cascade"} | gas)
+
+    def options(self) -> dict[str, str]:
+        """``d``, ``lam`` and ``r=values:...:weights:...``."""
+        values = ",".join(str(c.r) for c in self.components)
+        weights = ",".join(str(w) for w in self.weights)
+        r = f"values:{values}:weights:{weights}"
+        return {"d": str(self.d), "lam": str(self.lam), "r": r}
+
+    def paper_reduction(self) -> CollisionModel | None:
+        """The paper's model when every component has the same ``r``."""
+        rs = {c.r for c in self.components}
+        return self.components[0] if len(rs) == 1 else None
+
+    def gas_view(self) -> dict:
+        """The finite law: ``(K, r_1..r_K, cumulative weights)``."""
+        rs = [float(c.r) for c in self.components]
+        cum = np.cumsum([float(w) for w in self.weights])
+        cum[-1] = 1.0
+        p = 0.5 * (1 - float(np.dot(rs, cum)))  # unused by the finite law's kernel
+        return gas_view(p=p, law="finite", law_par=(len(rs), *rs, *cum.tolist()))
 
     def as_dict(self) -> dict:
         """Model name, ``d``, ``lam``, the list of ``r`` and of weights (exact, as strings)."""

@@ -31,7 +31,7 @@ import numpy as np
 
 from ..params import Params
 
-__all__ = ["CollisionModel", "ParamsModel"]
+__all__ = ["CollisionModel", "ParamsModel", "gas_runs", "gas_view", "is_model"]
 
 
 class CollisionModel(abc.ABC):
@@ -121,15 +121,62 @@ class CollisionModel(abc.ABC):
         """
         return None
 
-    def text(self) -> str:
-        """The model in its text form, read back by :func:`cascade_theory.collision.parse_model`.
+    def options(self) -> dict[str, str]:
+        """The model's text-form words (``d``, ``lam``, ``r``, ...) as exact strings.
 
         Raises
         ------
         NotImplementedError
-            The model has no registered text form.
+            The model has no text form (a user-defined function, say).
         """
         raise NotImplementedError(f"{type(self).__name__} has no text form")
+
+    def text(self) -> str:
+        """The model in its text form, read back by :func:`cascade_theory.collision.parse_model`.
+
+        Examples
+        --------
+        >>> from cascade_theory.collision import PaperModel
+        >>> PaperModel(3, 1, "0.5").text()
+        'd=3 lam=1 r=1/2'
+        """
+        return " ".join(f"{k}={v}" for k, v in self.options().items())
+
+    #: Number of particle species the model's tail carries (a species mixture: K).
+    species_count: int = 1
+
+    def kernel(self, engine: str) -> object:
+        """The view of the model an engine runs (refused unless ``engine in self.engines``).
+
+        ``"cascade"``: the model itself (events by :meth:`sample_stretches_at`,
+        the rate :meth:`mean_rate`; a model with ``species_count > 1`` also gives
+        ``cascade_tables``).  ``"gas"``: :meth:`gas_view`.  ``"bins"``: the model.
+
+        Raises
+        ------
+        ParameterError
+            The engine cannot run this model; the message names the engines that can.
+        """
+        if engine not in self.engines:
+            from ..params import ParameterError
+
+            runs = ", ".join(sorted(self.engines)) or "none"
+            raise ParameterError(
+                "collision model",
+                self.name,
+                f"an engine that runs it: {runs}",
+                f"the {engine} engine cannot run the {self.name} model",
+            )
+        return self.gas_view() if engine == "gas" else self
+
+    def gas_view(self) -> dict:
+        """What the gas DSMC needs, in double precision (models with ``"gas"`` in engines).
+
+        Keys: ``p`` (of a fixed ``r``), ``law`` (``"point"``, ``"uniform"``,
+        ``"beta"``, ``"finite"``) and ``law_par`` (its parameters), ``masses``,
+        ``fractions`` and ``radii`` (one species of mass 1 unless a mixture).
+        """
+        raise NotImplementedError(f"{type(self).__name__} has no gas view")
 
     @property
     def extra_digits(self) -> int:
@@ -202,3 +249,52 @@ class ParamsModel(CollisionModel):
     def r(self) -> Fraction:
         """Restitution coefficient (exact)."""
         return self.params.r
+
+
+def gas_runs(d: Fraction, lam: Fraction) -> bool:
+    """Whether the gas DSMC can run ``(d, lam)``: integer ``d``, ``0 <= lam <= 1``.
+
+    Examples
+    --------
+    >>> gas_runs(Fraction(2), Fraction(1)), gas_runs(Fraction(5, 2), Fraction(1))
+    (True, False)
+    """
+    return d == int(d) and 0 <= lam <= 1
+
+
+def gas_view(
+    *,
+    p: float = 0.0,
+    law: str = "point",
+    law_par: tuple = (),
+    masses: tuple = (1.0,),
+    fractions: tuple = (1.0,),
+    radii: tuple = (1.0,),
+) -> dict:
+    """The gas DSMC's view of a model (:meth:`CollisionModel.gas_view`), with its defaults.
+
+    Examples
+    --------
+    >>> gas_view(p=0.25)["law"], gas_view(p=0.25)["masses"]
+    ('point', (1.0,))
+    """
+    return {
+        "p": p,
+        "law": law,
+        "law_par": tuple(law_par),
+        "masses": tuple(masses),
+        "fractions": tuple(fractions),
+        "radii": tuple(radii),
+    }
+
+
+def is_model(value: object) -> bool:
+    """Whether ``value`` is a collision model (the consumers' one question about a type).
+
+    Examples
+    --------
+    >>> from cascade_theory.collision import PaperModel
+    >>> is_model(PaperModel(2, 0, 0)), is_model(2)
+    (True, False)
+    """
+    return isinstance(value, CollisionModel)

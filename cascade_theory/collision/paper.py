@@ -18,7 +18,8 @@ from ..params import Params
 from ..precision import to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
-from .model import ParamsModel
+from .model import ParamsModel, gas_runs
+from .model import gas_view as _gas_view
 from .rule import alpha, alpha_np, beta, beta_np, m_s, m_s_arb
 
 __all__ = ["PaperModel"]
@@ -115,6 +116,29 @@ class PaperModel(ParamsModel):
     def mean_rate(self) -> float:
         """``<mu^(lam/2)>`` over Eq. (g), closed form."""
         return mean_rate_weight(float(self.lam), float(self.d))
+
+    @property
+    def engines(self) -> frozenset[str]:  # type: ignore[override]
+        """Cascade and bins always; the gas for integer ``d``."""
+        base = {"cascade", "bins"}
+        return frozenset(base | {"gas"} if gas_runs(self.d, self.lam) else base)
+
+    @property
+    def certifiable(self) -> bool:  # type: ignore[override]
+        """Eq. (main) in Arb (:func:`cascade_theory.exponent.sigma_enclosure`)."""
+        return True
+
+    def options(self) -> dict[str, str]:
+        """``d``, ``lam``, ``r`` exactly."""
+        return {"d": str(self.d), "lam": str(self.lam), "r": str(self.r)}
+
+    def paper_reduction(self) -> PaperModel:
+        """The model itself."""
+        return self
+
+    def gas_view(self) -> dict:
+        """A fixed ``r``: ``p`` only."""
+        return _gas_view(p=float(self.p))
 
     def as_dict(self) -> dict:
         """``{"model": "paper", "d": ..., "lam": ..., "r": ...}`` with exact values as strings."""

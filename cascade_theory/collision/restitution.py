@@ -42,7 +42,7 @@ from ..precision import to_arb, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
 from .mixture import RestitutionMixture
-from .model import CollisionModel
+from .model import CollisionModel, gas_runs, gas_view
 from .paper import PaperModel
 from .rule import alpha, alpha_np, beta, beta_np
 from .soft import (
@@ -68,6 +68,7 @@ __all__ = [
 ]
 
 _NAN = flint.acb(flint.arb("nan"))
+_LAW_NEEDS = ("expect_mp", "mean_q_power_mp", "sample", "as_dict")
 
 
 @dataclass(frozen=True)
@@ -88,6 +89,16 @@ class PointLaw:
     def as_dict(self) -> dict:
         """``{"law": "point", "r": ...}``."""
         return {"law": "point", "r": str(self.r)}
+
+    def text(self) -> str:
+        """``r`` exactly (``"1/2"``), as :func:`~cascade_theory.collision.parse_law` reads it."""
+        return str(self.r)
+
+    def model(self, d: object, lam: object) -> CollisionModel:
+        """The paper's model (a soft potential for ``-1 < lam < 0``)."""
+        if 0 <= exact(lam, "lam") <= 1:
+            return PaperModel(d, lam, self.r)
+        return SoftPotentialModel(d, lam, self.r)
 
 
 @dataclass(frozen=True)
@@ -130,6 +141,15 @@ class FiniteLaw:
             "weights": [str(w) for w in self.weights],
         }
 
+    def text(self) -> str:
+        """``values:R1,R2,...:weights:W1,W2,...`` (exact, weights normalised)."""
+        values = ",".join(str(v) for v in self.values)
+        return f"values:{values}:weights:" + ",".join(str(w) for w in self.weights)
+
+    def model(self, d: object, lam: object) -> CollisionModel:
+        """:class:`~cascade_theory.collision.RestitutionMixture` of the values."""
+        return RestitutionMixture(d, lam, self.values, self.weights)
+
 
 @dataclass(frozen=True)
 class UniformLaw:
@@ -158,6 +178,31 @@ class UniformLaw:
     def as_dict(self) -> dict:
         """``{"law": "uniform", "lo": ..., "hi": ...}``."""
         return {"law": "uniform", "lo": str(self.lo), "hi": str(self.hi)}
+
+    def text(self) -> str:
+        """``uniform:LO:HI`` (exact)."""
+        return f"uniform:{self.lo}:{self.hi}"
+
+    def model(self, d: object, lam: object) -> CollisionModel:
+        """:class:`RandomRestitutionModel` of the law."""
+        return RandomRestitutionModel(d, lam, self)
+
+    def gas_law(self) -> tuple[str, tuple]:
+        """The gas kernel's law: ``("uniform", (lo, hi))``; ``("point", (r,))`` if equal."""
+        return ("point", (self.lo,)) if self.lo == self.hi else ("uniform", (self.lo, self.hi))
+
+    def mean_hyp_arb(self, s: flint.arb, b: flint.arb, c: flint.arb) -> flint.arb:
+        """``E_r[2F1(-s/2, b; c; 1 - p^2)]`` proved (closed form when ``hi = 1``)."""
+        if self.hi == 1 and self.lo < 1:  # the branch point z = 1 at the endpoint
+            return _mean_hyp_to_one(s, b, c, to_arb((1 - self.lo) / 2))
+        return self.expect_arb(_hyp_integrand(s, b, c))
+
+    def mean_p_power_arb(self, s: flint.arb) -> flint.arb | None:
+        """``E[p^s]`` in closed form when ``hi = 1`` (else None: the general quadrature)."""
+        if not (self.hi == 1 and self.lo < 1):
+            return None
+        p_lo = to_arb((1 - self.lo) / 2)  # E[p^s] = 2 p_lo^(s+1) / ((s + 1)(1 - lo))
+        return 2 * (p_lo.log() * (s + 1)).exp() / ((s + 1) * to_arb(1 - self.lo))
 
     @property
     def p_min(self) -> Fraction:
@@ -224,6 +269,28 @@ class BetaLaw:
         """``{"law": "beta", "a": ..., "b": ...}``."""
         return {"law": "beta", "a": str(self.a), "b": str(self.b)}
 
+    def text(self) -> str:
+        """``beta:A:B`` (exact)."""
+        return f"beta:{self.a}:{self.b}"
+
+    def model(self, d: object, lam: object) -> CollisionModel:
+        """:class:`RandomRestitutionModel` of the law."""
+        return RandomRestitutionModel(d, lam, self)
+
+    def gas_law(self) -> tuple[str, tuple]:
+        """The gas kernel's law: ``("beta", (a, b))``."""
+        return ("beta", (self.a, self.b))
+
+    def mean_hyp_arb(self, s: flint.arb, b: flint.arb, c: flint.arb) -> flint.arb:
+        """``E_r[2F1(-s/2, b; c; 1 - p^2)]`` proved (:func:`_beta_mean_hyp`)."""
+        return _beta_mean_hyp(s, b, c, self)
+
+    def mean_p_power_arb(self, s: flint.arb) -> flint.arb:
+        """``E[p^s]``: ``2p = 1 - r ~ Beta(b, a)``, so ``E[p^s] = 2^-s B(b+s, a)/B(b, a)``."""
+        a, b = to_arb(self.a), to_arb(self.b)
+        log_mean = (b + s).lgamma() + (a + b).lgamma() - b.lgamma() - (a + b + s).lgamma()
+        return (log_mean - s * flint.arb(2).log()).exp()
+
     def mean_q_power_mp(self, s) -> mpmath.mpf:
         """``E[q^s] = 2^-s 2F1(-s, a; a + b; -1)``."""
         a, b = to_mpf(self.a), to_mpf(self.b)
@@ -286,8 +353,11 @@ class RandomRestitutionModel(CollisionModel):
         self.lam = check_soft_lam(lam)
         if isinstance(law, PointLaw):
             law = UniformLaw(law.r, law.r)
-        if not isinstance(law, (UniformLaw, BetaLaw)):
-            raise ParameterError("law", law, "a UniformLaw, BetaLaw or PointLaw")
+        missing = [a for a in _LAW_NEEDS if not callable(getattr(law, a, None))]
+        if missing or not hasattr(law, "p_min"):
+            raise ParameterError(
+                "law", law, "a UniformLaw, BetaLaw, PointLaw or a law with " + ", ".join(_LAW_NEEDS)
+            )
         self.law = law
 
     def __repr__(self) -> str:
@@ -333,24 +403,16 @@ class RandomRestitutionModel(CollisionModel):
             * ((s + lam_a + d_a) / 2).rgamma()
             * b.rgamma()
         )
-        if isinstance(law, BetaLaw):
-            return law.mean_q_power_arb(s) * R + _beta_mean_hyp(s, b, c, law) - 1  # Eq. (main)
-        if law.hi == 1 and law.lo < 1:
-            mean = _mean_hyp_to_one(s, b, c, to_arb((1 - law.lo) / 2))
-            return law.mean_q_power_arb(s) * R + mean - 1  # Eq. (main), E_r closed
-        return law.mean_q_power_arb(s) * R + law.expect_arb(_hyp_integrand(s, b, c)) - 1
+        mean_hyp = getattr(law, "mean_hyp_arb", None)
+        mean = mean_hyp(s, b, c) if mean_hyp else law.expect_arb(_hyp_integrand(s, b, c))
+        return law.mean_q_power_arb(s) * R + mean - 1  # Eq. (main), averaged over r
 
     def _root_arb_1d(self, s: flint.arb) -> flint.arb:
         """``E_r[q^s + p^s] - 1`` (``mu = 1``): closed for a uniform law reaching 1."""
         law = self.law
-        if isinstance(law, BetaLaw):  # 2p = 1 - r ~ Beta(b, a): E[p^s] = 2^-s B(b+s, a)/B(b, a)
-            a, b = to_arb(law.a), to_arb(law.b)
-            log_mean = (b + s).lgamma() + (a + b).lgamma() - b.lgamma() - (a + b + s).lgamma()
-            mean_p = (log_mean - s * flint.arb(2).log()).exp()
-            return law.mean_q_power_arb(s) + mean_p - 1
-        if law.hi == 1 and law.lo < 1:  # E[p^s] = 2 p_lo^(s+1) / ((s + 1)(1 - lo))
-            p_lo = to_arb((1 - law.lo) / 2)
-            mean_p = 2 * (p_lo.log() * (s + 1)).exp() / ((s + 1) * to_arb(1 - law.lo))
+        closed = getattr(law, "mean_p_power_arb", None)
+        mean_p = closed(s) if closed else None
+        if mean_p is not None:
             return law.mean_q_power_arb(s) + mean_p - 1
         return law.expect_arb(
             lambda r, an: ((1 + r) / 2).pow(s, analytic=an) + ((1 - r) / 2).pow(s, analytic=an) - 1
@@ -376,6 +438,33 @@ class RandomRestitutionModel(CollisionModel):
     def mean_rate(self) -> float:
         """``<mu^(lam/2)>``: the rate does not depend on ``r``."""
         return mean_rate_weight(float(self.lam), float(self.d))
+
+    @property
+    def engines(self) -> frozenset[str]:  # type: ignore[override]
+        """The cascade; the gas for a law it draws (uniform, beta), integer ``d``, ``lam >= 0``."""
+        gas = gas_runs(self.d, self.lam) and callable(getattr(self.law, "gas_law", None))
+        return frozenset({"cascade", "gas"} if gas else {"cascade"})
+
+    def options(self) -> dict[str, str]:
+        """``d``, ``lam`` and the law's text as ``r``."""
+        text = getattr(self.law, "text", None)
+        if text is None:
+            raise NotImplementedError(f"the law {self.law!r} has no text form")
+        return {"d": str(self.d), "lam": str(self.lam), "r": text()}
+
+    def paper_reduction(self) -> CollisionModel | None:
+        """The paper's model for a uniform law with ``lo = hi`` and ``0 <= lam <= 1``."""
+        lo, hi = getattr(self.law, "lo", None), getattr(self.law, "hi", None)
+        if lo is not None and lo == hi and 0 <= self.lam <= 1:
+            return PaperModel(self.d, self.lam, lo)
+        return None
+
+    def gas_view(self) -> dict:
+        """The law's kind and parameters (:meth:`UniformLaw.gas_law`, :meth:`BetaLaw.gas_law`)."""
+        law, par = self.law.gas_law()
+        if law == "point":
+            return gas_view(p=float((1 - par[0]) / 2))
+        return gas_view(law=law, law_par=tuple(float(x) for x in par))
 
     def as_dict(self) -> dict:
         """Model name, ``d``, ``lam`` and the law of ``r``."""
@@ -501,24 +590,6 @@ def _beta_mean_hyp(s: flint.arb, b: flint.arb, c: flint.arb, law: BetaLaw) -> fl
     return (low + high) * (-log_beta).exp()
 
 
-def _laws() -> dict:
-    return {"uniform": UniformLaw, "beta": BetaLaw, "viscoelastic": ViscoelasticLaw}
-
-
-_SPELLINGS = (
-    "a number in [0, 1), uniform:LO:HI, beta:A:B, values:R1,R2,...:weights:W1,W2,... "
-    "or viscoelastic:C1:C2"
-)
-
-
-def _parse_finite(text: str, args: list[str]) -> FiniteLaw:
-    """``values:R1,R2,...:weights:W1,W2,...``: exact numbers, weights normalised."""
-    if len(args) != 3 or args[1].strip().lower() != "weights":
-        raise ParameterError("r", text, _SPELLINGS, "a finite law is values:...:weights:...")
-    values, weights = ([x.strip() for x in a.split(",")] for a in (args[0], args[2]))
-    return FiniteLaw(values, weights)
-
-
 def parse_restitution(text: str) -> PointLaw | UniformLaw | BetaLaw | FiniteLaw | ViscoelasticLaw:
     """Read a restitution law: ``"0.5"``, ``"uniform:LO:HI"``, ``"beta:A:B"`` (exact decimals).
 
@@ -548,16 +619,9 @@ def parse_restitution(text: str) -> PointLaw | UniformLaw | BetaLaw | FiniteLaw 
     ...
     cascade_theory.params.ParameterError: r = gauss:0:1 is out of range: allowed ...
     """
-    text = str(text).strip()
-    if ":" not in text:
-        return PointLaw(text)
-    name, *args = text.split(":")
-    if name.strip().lower() == "values":
-        return _parse_finite(text, args)
-    law = _laws().get(name.strip().lower())
-    if law is None or len(args) != 2:
-        raise ParameterError("r", text, _SPELLINGS, "unknown restitution law")
-    return law(*(a.strip() for a in args))
+    from .registry import parse_law  # lazy: the registry reads the laws defined here
+
+    return parse_law(text)
 
 
 def restitution_model(d: object, lam: object, law: object) -> CollisionModel:
@@ -574,15 +638,9 @@ def restitution_model(d: object, lam: object, law: object) -> CollisionModel:
     >>> restitution_model(3, 1, parse_restitution("values:0.2,0.8:weights:1,3")).weights
     (Fraction(1, 4), Fraction(3, 4))
     """
-    if isinstance(law, ViscoelasticLaw):
-        return ViscoelasticModel(d, lam, law)
-    if isinstance(law, FiniteLaw):
-        return RestitutionMixture(d, lam, law.values, law.weights)
-    if isinstance(law, PointLaw):
-        if 0 <= exact(lam, "lam") <= 1:
-            return PaperModel(d, lam, law.r)
-        return SoftPotentialModel(d, lam, law.r)
-    return RandomRestitutionModel(d, lam, law)
+    if not callable(getattr(law, "model", None)):
+        raise ParameterError("law", law, "a law of r (parse_restitution reads one)")
+    return law.model(d, lam)
 
 
 @dataclass(frozen=True)
@@ -616,6 +674,14 @@ class ViscoelasticLaw:
     def as_dict(self) -> dict:
         """``{"law": "viscoelastic", "C1": ..., "C2": ...}``."""
         return {"law": "viscoelastic", "C1": str(self.C1), "C2": str(self.C2)}
+
+    def text(self) -> str:
+        """``viscoelastic:C1:C2`` (exact)."""
+        return f"viscoelastic:{self.C1}:{self.C2}"
+
+    def model(self, d: object, lam: object) -> CollisionModel:
+        """:class:`ViscoelasticModel` of the law (no exponent: the cascade measures slopes)."""
+        return ViscoelasticModel(d, lam, self)
 
 
 def _check_law_range(law: object, g_max: float, *, points: int = 201) -> None:
@@ -819,6 +885,13 @@ class ViscoelasticModel(CollisionModel):
     def mean_rate(self) -> float:
         """``<mu^(lam/2)>``: the rate does not depend on ``r``."""
         return mean_rate_weight(float(self.lam), float(self.d))
+
+    def options(self) -> dict[str, str]:
+        """``d``, ``lam`` and ``r=viscoelastic:C1:C2`` (``g_max = 1`` only: it is not a word)."""
+        text = getattr(self.law, "text", None)
+        if text is None or self.g_max != 1:
+            raise NotImplementedError("this velocity-dependent law has no text form")
+        return {"d": str(self.d), "lam": str(self.lam), "r": text()}
 
     def as_dict(self) -> dict:
         """Model name, ``d``, ``lam`` and the law."""

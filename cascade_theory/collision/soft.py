@@ -221,6 +221,16 @@ class SoftPotentialModel(CollisionModel):
         """``<mu^(lam/2)>`` over Eq. (g), closed form (finite for ``lam > -1``)."""
         return mean_rate_weight(float(self.lam), float(self.d))
 
+    def options(self) -> dict[str, str]:
+        """``d``, ``lam``, ``r`` exactly."""
+        return {"d": str(self.d), "lam": str(self.lam), "r": str(self.r)}
+
+    def paper_reduction(self) -> CollisionModel | None:
+        """The paper's model for ``0 <= lam <= 1``."""
+        from .paper import PaperModel  # lazy: the paper's model imports this module's checks
+
+        return PaperModel(self.d, self.lam, self.r) if self.lam >= 0 else None
+
     def as_dict(self) -> dict:
         """Model name, ``d``, ``lam``, ``r`` (exact, as strings)."""
         return {"model": self.name, "d": str(self.d), "lam": str(self.lam), "r": str(self.r)}

@@ -78,7 +78,7 @@ from ..params import ParameterError, Params, exact
 from ..precision import VerificationError, arb_workdps, decimal_nearest, to_arb, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
-from .model import ParamsModel
+from .model import CollisionModel, ParamsModel, gas_runs, gas_view
 
 __all__ = [
     "MixtureCascade",
@@ -443,6 +443,54 @@ class SpeciesMixture(ParamsModel):
             "fractions": [str(x) for x in self.fractions],
             "radii": [str(v) for v in self.radii],
         }
+
+    # -- capabilities -----------------------------------------------------------
+    @property
+    def engines(self) -> frozenset[str]:  # type: ignore[override]
+        """The mixture cascade; the gas for integer ``d``."""
+        return frozenset({"cascade", "gas"} if gas_runs(self.d, self.lam) else {"cascade"})
+
+    @property
+    def species_count(self) -> int:  # type: ignore[override]
+        """``K``."""
+        return self.K
+
+    def options(self) -> dict[str, str]:
+        """``d``, ``lam``, ``r`` and the species lists (exact, comma-separated)."""
+        show = lambda xs: ",".join(str(x) for x in xs)  # noqa: E731
+        return {
+            "d": str(self.d),
+            "lam": str(self.lam),
+            "r": str(self.r),
+            "masses": show(self.masses),
+            "fractions": show(self.fractions),
+            "radii": show(self.radii),
+        }
+
+    def paper_reduction(self) -> CollisionModel | None:
+        """The paper's model when every species has the same mass and radius.
+
+        Then ``a_kj = (1 + r)/2 = q`` and ``c_kj = (1 - r)/2 = p`` for every pair
+        and the rates are equal, so each line sees the paper's collision rule.
+        """
+        from .paper import PaperModel
+
+        if len(set(self.masses)) == 1 and len(set(self.radii)) == 1:
+            return PaperModel(self.params)
+        return None
+
+    def gas_view(self) -> dict:
+        """Masses, number fractions and radii (double precision), one fixed ``r``."""
+        return gas_view(
+            p=float(self.params.p),
+            masses=tuple(float(m) for m in self.masses),
+            fractions=tuple(float(x) for x in self.fractions),
+            radii=tuple(float(v) for v in self.radii),
+        )
+
+    def cascade_tables(self, s0: float) -> tuple[np.ndarray, ...]:
+        """The mixture cascade's tables at the balancing exponent ``s0``."""
+        return _cascade_tables(self, s0)
 
     # -- Arb --------------------------------------------------------------------
     def _constants_arb(self) -> tuple:
