@@ -389,19 +389,13 @@ def _sigma_point(shown: tuple[str, str, str], P, digits: int, args, *, single: b
 
 
 # ------------------------------------------------------ collision models ----
-CERTIFIED_MODELS = (
-    "certified models: the paper's, soft potentials (lam < 0), power angle laws, "
-    "random r (uniform, beta, finite values:...:weights:...), species mixtures"
-)
-
-
-def _is_law(text: str) -> bool:
-    """``--r`` names a restitution law (``uniform:LO:HI``, ``beta:A:B``), not a number."""
-    return str(text).strip()[:1].isalpha()
 
 
 def _model_wanted(args: argparse.Namespace) -> bool:
-    if args.angle or args.masses or args.fractions or args.radii or _is_law(args.r):
+    """Whether the options spell a model other than the paper's ``0 <= lam <= 1``."""
+    from .collision import is_law_text
+
+    if args.angle or args.masses or args.fractions or args.radii or is_law_text(args.r):
         return True
     return any(str(v).strip().startswith("-") for v in _items(args.lam))
 
@@ -410,100 +404,41 @@ def _models(args: argparse.Namespace) -> list[tuple[tuple[str, str, str], object
     """The collision models of the options (every point built before any work), or None.
 
     None is the paper's model with ``0 <= lam <= 1``: its path and output stay
-    exactly as they were.
+    exactly as they were.  Each point is read by the registry
+    (:func:`~cascade_theory.collision.model_from_options`), as ``ct.sigma`` reads it.
     """
+    from .collision import is_law_text, model_from_options
+
     if not _model_wanted(args):
         return None
-    if args.masses and (args.angle or _is_law(args.r)):
-        raise _UsageError(
-            "cascade-theory: error: --masses combines with neither --angle nor a random --r "
-            "(one model at a time)"
-        )
-    if args.angle and _is_law(args.r):
-        raise _UsageError(
-            "cascade-theory: error: --angle combines with a number --r only (one model at a time)"
-        )
-    if (args.fractions or args.radii) and not args.masses:
-        raise _UsageError("cascade-theory: error: --fractions and --radii need --masses")
-    if args.masses and not args.fractions:
-        raise _UsageError("cascade-theory: error: --masses needs --fractions (summing to 1)")
-    rs = [(args.r.strip(), args.r.strip())] if _is_law(args.r) else _axis(args.r, "r")
+    rs = [(args.r.strip(), args.r.strip())] if is_law_text(args.r) else _axis(args.r, "r")
     axes = [_axis(args.d, "d"), _axis(args.lam, "lam"), rs]
+    extra = {"angle": args.angle, "masses": args.masses}
+    extra |= {"fractions": args.fractions, "radii": args.radii}
     out = []
     for d, lam, r in ((d, lam, r) for d in axes[0] for lam in axes[1] for r in axes[2]):
         shown = (d[0], lam[0], r[0])
         try:
-            model = _model(args, d[1], lam[1], r[1])
+            model = model_from_options(d[1], lam[1], r[1], **extra)
         except ParameterError as exc:  # name the value as the user typed it
             typed = dict(zip(("d", "lam", "r"), shown, strict=True))
             if exc.name not in typed:
                 raise
             raise ParameterError(exc.name, typed[exc.name], exc.allowed, exc.reason) from None
-        if args.certified and not _certifiable(model):
+        if args.certified and not model.certifiable:
             raise _UsageError(
-                f"cascade-theory: error: --certified: no Arb certificate for {model.name} "
-                f"with this law; {CERTIFIED_MODELS}"
+                f"cascade-theory: error: --certified: the {model.name} model has no Arb "
+                "root function (a user's function); sigma without --certified is verified"
             )
         out.append((shown, model))
     return out
 
 
-def _model(args: argparse.Namespace, d, lam, r):
-    """One collision model (validated: a bad value raises ``ParameterError``)."""
-    from .collision import AngleModel, parse_restitution, restitution_model
-    from .collision.species import SpeciesMixture
-
-    if args.masses:
-        radii = _items(args.radii) if args.radii else None
-        return SpeciesMixture(d, lam, r, _items(args.masses), _items(args.fractions), radii)
-    if args.angle:
-        return AngleModel(d, lam, r, _angle_law(args.angle))
-    law = parse_restitution(r) if isinstance(r, str) else parse_restitution(_exact_text(r))
-    return restitution_model(d, lam, law)
-
-
-def _exact_text(value) -> str:
-    from fractions import Fraction
-
-    x = Fraction(value)
-    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
-
-
-def _angle_law(text: str):
-    """``power:K``: the weight ``w(mu) = mu^K`` (K exact)."""
-    from .collision import PowerAngleLaw
-
-    name, _, k = str(text).strip().partition(":")
-    if name.strip().lower() != "power" or not k.strip():
-        raise ParameterError("angle", text, "power:K, the weight w(mu) = mu^K", "unknown angle law")
-    return PowerAngleLaw(k.strip())
-
-
-def _certifiable(model) -> bool:
-    """Whether the model has an Arb certificate (decided before any work)."""
-    import flint
-
-    from .collision import RandomRestitutionModel, RestitutionMixture
-    from .collision.species import SpeciesMixture
-
-    if isinstance(model, (SpeciesMixture, RandomRestitutionModel, RestitutionMixture)):
-        return True  # every law of r has an Arb root function; no probe (Beta's costs a second)
-    try:
-        model.root_function_arb(flint.arb(1))
-    except NotImplementedError:
-        return False
-    return True
-
-
 def _model_enclosure(model, digits: int) -> tuple[str, str, str]:
     """``(lower, upper, method)`` of the model's certified enclosure, rounded outward."""
-    from .collision.species import SpeciesMixture, sigma_species_certified
     from .exponent import sigma_enclosure
 
-    if isinstance(model, SpeciesMixture):
-        _, enc = sigma_species_certified(model, digits)
-    else:
-        enc = sigma_enclosure(model, digits=digits)
+    enc = sigma_enclosure(model, digits=digits)
     lower = decimal_outward(enc.lower, digits + 5, "down")
     return lower, decimal_outward(enc.upper, digits + 5, "up"), enc.method
 

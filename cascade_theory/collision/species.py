@@ -659,38 +659,6 @@ def _cascade_tables(model: SpeciesMixture, s0: float) -> tuple[np.ndarray, ...]:
     return cum, a, c, rate, h / h.max()
 
 
-def _cascade_batch(model, rng, n, edges, v_min, s0, tables) -> tuple[np.ndarray, int]:
-    """Lines from speed 1 (species by fraction) down to ``v_min``; dwell-weighted histograms."""
-    cum, a, c, rate, h = tables
-    K, nb = model.K, len(edges) - 1
-    d, lam = float(model.d), float(model.lam)
-    counts = np.zeros((K, nb))
-    sp = rng.choice(K, size=n, p=[float(f) for f in model.fractions])
-    v, w = np.ones(n), np.ones(n)
-    events = 0
-    for _ in range(1_000_000):
-        if v.size == 0:
-            break
-        idx = np.searchsorted(edges, v, side="right") - 1
-        ok = (idx >= 0) & (idx < nb)
-        np.add.at(counts, (sp[ok], idx[ok]), (w / (rate[sp] * v**lam))[ok])  # expected dwell
-        j = (rng.random(v.size)[:, None] > cum[sp]).sum(axis=1)  # target species, by nu_kj
-        j = np.minimum(j, K - 1)
-        mu = _sample_mu(rng, v.size, d, lam)
-        alpha = a[sp, j] * np.sqrt(mu)  # the struck target (species j)
-        beta = np.sqrt(np.maximum(1 - (1 - c[sp, j] ** 2) * mu, 0))  # the projectile (species k)
-        ta, tb = alpha**s0 * h[j], beta**s0 * h[sp]
-        pa = ta / (ta + tb)
-        take = rng.random(v.size) < pa
-        v = np.where(take, alpha, beta) * v  # Eq. (cp), one child followed
-        w = w / np.where(take, pa, 1 - pa)
-        sp = np.where(take, j, sp)
-        events += v.size
-        alive = v >= v_min
-        v, w, sp = v[alive], w[alive], sp[alive]
-    return counts, events
-
-
 def mixture_cascade(
     model: SpeciesMixture,
     lines: int = 20000,
@@ -725,13 +693,14 @@ def mixture_cascade(
     >>> 5.0 < res.fits["total"]["sigma_estimate"] < 5.5
     True
     """
-    from ..sim.observe import batch_tail_exponent, log_edges  # lazy: sims sit downstream
+    from ..sim.cascade import species_batch  # lazy: sims sit downstream
+    from ..sim.observe import batch_tail_exponent, log_edges
 
     edges = log_edges(v_min, 10.0, per_decade=10)
     rng = np.random.default_rng(seed)
     tables = _cascade_tables(model, s0)
     runs = [
-        _cascade_batch(model, rng, max(1, lines // batches), edges, v_min, s0, tables)
+        species_batch(model, rng, max(1, lines // batches), edges, v_min, s0, tables)
         for _ in range(batches)
     ]
     counts = np.array([c for c, _ in runs])

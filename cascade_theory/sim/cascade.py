@@ -34,7 +34,7 @@ from ..collision import CollisionModel
 from .observe import batch_tail_exponent, log_edges
 from .scene import Scene
 
-__all__ = ["S0", "local_slopes", "run", "run_cascade", "run_cooling_cascade"]
+__all__ = ["S0", "local_slopes", "run", "run_cascade", "run_cooling_cascade", "species_batch"]
 
 S0 = 1.5
 
@@ -61,6 +61,46 @@ def _batch(rng, n: int, model: CollisionModel, V: float, v_min: float, edges, m:
         v, w = v[alive], w[alive]
     else:  # pragma: no cover
         raise RuntimeError("cascade lines did not reach the sink")
+    return counts, events
+
+
+def species_batch(model, rng, n, edges, v_min, s0, tables, V=1.0) -> tuple[np.ndarray, int]:
+    """Mixture lines from speed ``V`` (species by fraction) down to ``v_min``, per species.
+
+    The multi-species line of :func:`~cascade_theory.collision.species.mixture_cascade`:
+    at each event the target species ``j`` is drawn by the pair rates, then the
+    line continues as the struck target (``alpha``, species ``j``) or the
+    projectile (``beta``, species ``k``) with the balancing weights of the
+    tables (``model.cascade_tables(s0)``: cumulative target choice, ``a``, ``c``,
+    rates, Perron vector).  Returns the dwell-weighted counts, shape ``(K, bins)``.
+    """
+    cum, a, c, rate, h = tables
+    K, nb = model.species_count, len(edges) - 1
+    d, lam = float(model.d), float(model.lam)
+    counts = np.zeros((K, nb))
+    sp = rng.choice(K, size=n, p=[float(f) for f in model.fractions])
+    v, w = np.full(n, float(V)), np.ones(n)
+    events = 0
+    for _ in range(1_000_000):
+        if v.size == 0:
+            break
+        idx = np.searchsorted(edges, v, side="right") - 1
+        ok = (idx >= 0) & (idx < nb)
+        np.add.at(counts, (sp[ok], idx[ok]), (w / (rate[sp] * v**lam))[ok])  # expected dwell
+        j = (rng.random(v.size)[:, None] > cum[sp]).sum(axis=1)  # target species, by nu_kj
+        j = np.minimum(j, K - 1)
+        mu = np.ones(v.size) if d == 1 else rng.beta((lam + 1) / 2, (d - 1) / 2, v.size)  # Eq. (g)
+        alpha = a[sp, j] * np.sqrt(mu)  # the struck target (species j)
+        beta = np.sqrt(np.maximum(1 - (1 - c[sp, j] ** 2) * mu, 0))  # the projectile (species k)
+        ta, tb = alpha**s0 * h[j], beta**s0 * h[sp]
+        pa = ta / (ta + tb)
+        take = rng.random(v.size) < pa
+        v = np.where(take, alpha, beta) * v  # Eq. (cp), one child followed
+        w = w / np.where(take, pa, 1 - pa)
+        sp = np.where(take, j, sp)
+        events += v.size
+        alive = v >= v_min
+        v, w, sp = v[alive], w[alive], sp[alive]
     return counts, events
 
 
@@ -133,18 +173,29 @@ def run_cascade(scene: Scene, progress: Callable[[int, int], None] | None = None
     True
     """
     start = time.perf_counter()
-    model = scene.collision
+    model = scene.collision.kernel("cascade")
     V, v_min = scene.source, scene.v_min * scene.source
-    edges = log_edges(v_min, V, per_decade=10)
+    K = model.species_count
+    # a mixture line can move up, by at most (1 + r)^(K-1) < 2^(K-1) overall
+    edges = log_edges(v_min, V * 2.0 ** (K - 1), per_decade=10) if K > 1 else None
+    edges = log_edges(v_min, V, per_decade=10) if K == 1 else edges
     m = model.mean_rate()  # <mu^(lam/2)>: the total event rate at unit speed
     rng = np.random.default_rng(scene.seed)
     per = max(1, scene.lines // scene.batches)
+    tables = model.cascade_tables(S0) if K > 1 else None
+
+    def one_batch() -> tuple[np.ndarray, int]:
+        if K == 1:
+            return _batch(rng, per, model, V, v_min, edges, m)
+        counts, ev = species_batch(model, rng, per, edges, v_min, S0, tables, V)
+        return counts.sum(axis=0), ev  # the pooled tail: every species shares sigma
+
     batch_counts = []
     events = 0
     interrupted = False
     try:
         for k in range(scene.batches):
-            counts, ev = _batch(rng, per, model, V, v_min, edges, m)
+            counts, ev = one_batch()
             batch_counts.append(counts)
             events += ev
             if progress:
@@ -208,14 +259,13 @@ def run_cooling_cascade(scene: Scene, progress: Callable[[int, int], None] | Non
 
 def _check_cooling_d(scene: Scene) -> None:
     """phi_d exists for the paper's model in d = 2, 3 with 0 < lam <= 1."""
-    from ..collision import PaperModel
     from ..params import ParameterError
 
     if scene.d not in (2, 3):
         raise ParameterError("scene.d", scene.d, "1, 2 or 3 for the cooling cascade")
     if not 0 < scene.lam <= 1:
         raise ParameterError("scene.lam", scene.lam, "0 < lam <= 1 for the cooling cascade")
-    if not isinstance(scene.collision, PaperModel):
+    if scene.collision.paper_reduction() is not scene.collision:
         raise ParameterError(
             "collision", scene.collision_table, "the paper's model (no [collision] table)"
         )

@@ -660,15 +660,16 @@ def _plain(x, d, lam, p, n_trials, bound):
 def paper_model(model: CollisionModel) -> PaperModel:
     """``model`` if it is the paper's model; other collision models are refused.
 
-    The bins implement Eq. (rule) with one restitution coefficient and a
-    uniform impact direction, nothing else (the gas takes more:
-    :func:`gas_collision`).
+    The bins, the cooling state and the crossover implement Eq. (rule) with one
+    restitution coefficient and a uniform impact direction, nothing else (the
+    gas takes more: :func:`gas_collision`).  The model says whether it is the
+    paper's (:meth:`~cascade_theory.collision.CollisionModel.paper_reduction`).
     """
-    if not isinstance(model, PaperModel):
+    if model.paper_reduction() is not model:
         raise ParameterError(
             "collision model",
             repr(model),
-            "PaperModel (the gas DSMC and the bins implement the paper's rule only)",
+            "PaperModel (the bins, the cooling state and the crossover run the paper's rule only)",
         )
     return model
 
@@ -699,35 +700,14 @@ class GasCollision:
         return len(self.fractions)
 
 
-_GAS_MODELS = (
-    "PaperModel, RandomRestitutionModel (uniform or beta law of r), RestitutionMixture "
-    "or SpeciesMixture with 0 <= lam <= 1 and an integer d (the gas DSMC draws the impact "
-    "uniformly)"
-)
-
-
-def _restitution_law(model) -> tuple[int, np.ndarray, float]:
-    """``(law_kind, law_par, p)`` of a model whose r is random (or fixed)."""
-    from ..collision import BetaLaw, RandomRestitutionModel, RestitutionMixture, UniformLaw
-
-    if isinstance(model, RestitutionMixture):
-        rs = [float(c.r) for c in model.components]
-        cum = np.cumsum([float(w) for w in model.weights])
-        cum[-1] = 1.0
-        return LAW_FINITE, np.array([len(rs), *rs, *cum]), 0.5 * (1 - float(np.dot(rs, cum)))
-    if isinstance(model, RandomRestitutionModel):
-        law = model.law
-        if isinstance(law, UniformLaw) and law.lo == law.hi:
-            return LAW_POINT, np.zeros(1), float((1 - law.lo) / 2)
-        if isinstance(law, UniformLaw):
-            return LAW_UNIFORM, np.array([float(law.lo), float(law.hi)]), 0.0
-        if isinstance(law, BetaLaw):
-            return LAW_BETA, np.array([float(law.a), float(law.b)]), 0.0
-    raise ParameterError("collision model", repr(model), _GAS_MODELS)
+_LAW_KINDS = {"point": LAW_POINT, "uniform": LAW_UNIFORM, "beta": LAW_BETA, "finite": LAW_FINITE}
 
 
 def gas_collision(model: CollisionModel) -> GasCollision:
     """The gas kernel's view of a collision model; models it cannot run are refused.
+
+    The model gives its view (:meth:`~cascade_theory.collision.CollisionModel.kernel`
+    with ``"gas"``) and refuses if the gas cannot run it.
 
     Examples
     --------
@@ -739,31 +719,26 @@ def gas_collision(model: CollisionModel) -> GasCollision:
     >>> gas_collision(m).rate_f.tolist()  # ((R_a + R_b)/2)^(d-1) / 3
     [[0.3333333333333333, 0.6666666666666666], [0.6666666666666666, 1.0]]
     """
-    from ..collision import RandomRestitutionModel, RestitutionMixture, mean_rate_weight
-    from ..collision.species import SpeciesMixture
+    from ..collision import mean_rate_weight
 
-    known = (PaperModel, RandomRestitutionModel, RestitutionMixture, SpeciesMixture)
-    if not isinstance(model, known) or not 0 <= model.lam <= 1 or model.d != int(model.d):
-        raise ParameterError("collision model", repr(model), _GAS_MODELS)
+    view = model.kernel("gas")
     d = int(model.d)
-    lam = model.lam
-    if isinstance(model, PaperModel):
-        return GasCollision(d, float(lam), float(model.p), model.mean_rate())
-    c_lam = mean_rate_weight(float(lam), d)  # <|n_1|^lam> = <mu^(lam/2)>, Eq. (g)
-    if isinstance(model, SpeciesMixture):
-        radii = np.array([float(v) for v in model.radii])
-        factor = ((radii[:, None] + radii[None, :]) / 2) ** (d - 1)
-        return GasCollision(
-            d,
-            float(lam),
-            float(model.params.p),
-            c_lam,
-            masses=np.array([float(m) for m in model.masses]),
-            fractions=tuple(float(x) for x in model.fractions),
-            rate_f=factor / factor.max(),
-        )
-    kind, par, p = _restitution_law(model)
-    return GasCollision(d, float(lam), p, c_lam, law_kind=kind, law_par=par)
+    lam = float(model.lam)
+    c_lam = mean_rate_weight(lam, d)  # <|n_1|^lam> = <mu^(lam/2)>, Eq. (g)
+    radii = np.array(view["radii"], dtype=float)
+    factor = ((radii[:, None] + radii[None, :]) / 2) ** (d - 1)
+    par = np.array(view["law_par"], dtype=float) if view["law_par"] else np.zeros(1)
+    return GasCollision(
+        d,
+        lam,
+        float(view["p"]),
+        c_lam,
+        law_kind=_LAW_KINDS[view["law"]],
+        law_par=par,
+        masses=np.array(view["masses"], dtype=float),
+        fractions=tuple(float(x) for x in view["fractions"]),
+        rate_f=factor / factor.max(),
+    )
 
 
 def _species_rows(n: int, fractions: tuple) -> np.ndarray:
@@ -1189,7 +1164,7 @@ def run(scene, progress: Callable[[int, int], None] | None = None) -> dict:
         out["lorentzian"] = lorentzian_fit(np.concatenate(rec.velocities[-1:]))
     if rec.snapshots:
         out["snapshots"] = rec.snapshots
-    if scene.observe["tail_exponent"] and not isinstance(model, PaperModel):
+    if scene.observe["tail_exponent"] and model.paper_reduction() is not model:
         out["sigma_model"] = model_sigma(model)
     wall = time.perf_counter() - start
     out["wall_seconds"] = wall + compile_seconds

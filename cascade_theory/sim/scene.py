@@ -194,7 +194,9 @@ def _restitution(value) -> tuple[float, float | str]:
 
 
 def collision_model(table: dict, d, lam, r):
-    """The collision model of a ``[collision]`` table (see the module docstring).
+    """The collision model of a ``[collision]`` table (the registry's reader).
+
+    :func:`cascade_theory.collision.model_from_table`; an error names the scene key.
 
     Examples
     --------
@@ -207,90 +209,22 @@ def collision_model(table: dict, d, lam, r):
     >>> collision_model({"restitution": {"values": [0, "0.5"], "weights": [1, 1]}}, 2, 0, 0).name
     'restitution-mixture'
     """
-    from ..collision import (
-        AngleModel,
-        PointLaw,
-        PowerAngleLaw,
-        RestitutionMixture,
-        parse_restitution,
-        restitution_model,
-    )
+    from ..collision import model_from_table
 
-    check_keys(table, COLLISION_KEYS, "collision")
-    law = PointLaw(r)
-    value = table.get("restitution")
-    if isinstance(value, dict):  # a finite law: r_k with probability w_k
-        check_keys(value, ("values", "weights"), "collision.restitution")
+    return model_from_table(table, d, lam, r)
 
-        def finite(v: dict):
-            return RestitutionMixture(d, lam, v.get("values", []), v.get("weights", []))
 
-        return _collision_value(finite, value, "collision.restitution")
-    if value is not None:
-        law = _collision_value(parse_restitution, value, "collision.restitution")
-    if "masses" in table or "fractions" in table or "radii" in table:
-        return _species(table, d, lam, law)
-    if "angle_law" not in table:
-        return restitution_model(d, lam, law)
-    text = table["angle_law"]
-    name, _, k = str(text).partition(":")
-    if name != "power" or not k:
-        raise ParameterError("collision.angle_law", text, '"power:K" (w = mu^K)')
-    angle = _collision_value(PowerAngleLaw, k, "collision.angle_law")
-    if not isinstance(law, PointLaw):
+def _check_collision_engine(model, table: dict, engine: str) -> None:
+    """Refuse a ``[collision]`` model the scene's engine cannot run (the model says which can)."""
+    if engine not in model.engines:
+        runs = ", ".join(f"model = {e}" for e in sorted(model.engines))
+        first = next(iter(table))
         raise ParameterError(
-            "collision.angle_law", text, "a fixed r (no restitution law) with an angle law"
+            f"collision.{first}",
+            table[first],
+            f"a scene whose engine runs the {model.name} model ({runs})",
+            f"the {engine} engine cannot run it",
         )
-    with_angles = lambda _: AngleModel(d, lam, law.r, angle)  # noqa: E731
-    return _collision_value(with_angles, k, "collision.angle_law")
-
-
-def _species(table: dict, d, lam, law):
-    """The species mixture of a ``[collision]`` table (masses, fractions, radii; one r)."""
-    from ..collision import PointLaw
-    from ..collision.species import SpeciesMixture
-
-    if not isinstance(law, PointLaw):
-        raise ParameterError(
-            "collision.restitution", table["restitution"], "a fixed r with a species mixture"
-        )
-    for key in ("masses", "fractions", "radii"):
-        if key in table and not isinstance(table[key], list):
-            raise ParameterError(f"collision.{key}", table[key], "a list", kind="type")
-    if "masses" not in table or "fractions" not in table:
-        raise ParameterError("collision", table, "masses and fractions for a species mixture")
-
-    def mix(t: dict):
-        return SpeciesMixture(d, lam, law.r, t["masses"], t["fractions"], t.get("radii"))
-
-    return _collision_value(mix, table, "collision")
-
-
-def _check_collision_engine(table: dict, model: str) -> None:
-    """Refuse ``[collision]`` keys the scene's engine does not read."""
-    if model not in ("cascade", "gas"):  # bins, hcs and crossover run the paper's model only
-        raise ParameterError("collision", table, "a cascade or gas scene (model = cascade, gas)")
-    if model == "gas" and "angle_law" in table:
-        raise ParameterError(
-            "collision.angle_law",
-            table["angle_law"],
-            "cascade scenes only (the gas DSMC draws impacts uniformly)",
-        )
-    species = [k for k in ("masses", "fractions", "radii") if k in table]
-    if model == "cascade" and species:
-        raise ParameterError(
-            f"collision.{species[0]}",
-            table[species[0]],
-            "gas scenes only (a cascade line has no species: see mixture_cascade)",
-        )
-
-
-def _collision_value(build, value, key: str):
-    """``build(value)``, a ParameterError renamed to the scene key."""
-    try:
-        return build(value)
-    except ParameterError as exc:
-        raise ParameterError(f"{key} ({exc.name})", exc.value, exc.allowed, exc.reason) from None
 
 
 def _check_model(sc: dict) -> None:
@@ -380,8 +314,8 @@ def scene_from_dict(data: dict) -> Scene:
     sc = _check_scene(data.get("scene", {}))
     table = data.get("collision", {})
     if table:
-        _check_collision_engine(table, sc["model"])
-        collision_model(table, sc["d"], sc["lam"], sc["r_exact"])  # refuse bad input now
+        model = collision_model(table, sc["d"], sc["lam"], sc["r_exact"])  # refuse bad input now
+        _check_collision_engine(model, table, sc["model"])
     effects = build_effects(data.get("effects", {}), sc)
     observe = _check_observe(data.get("observe", {}), sc)
     scan = _check_scan(data["scan"], sc, effects) if "scan" in data else None
