@@ -896,18 +896,13 @@ def _table_digits(args: argparse.Namespace) -> int:
 
 
 def _table_json_supported(args: argparse.Namespace) -> None:
-    """``--json`` covers the grid of the paper's model; refuse it elsewhere before any work."""
+    """``--json`` covers every table but the fixed binary-mixture grid (refused before work)."""
     if not args.json:
         return
     if args.binary_mixtures:
         raise _UsageError(
             "cascade-theory: error: --json is not available with --binary-mixtures; "
             "use --format csv (it carries lower and upper)"
-        )
-    if args.lam is not None and args.r is not None and _model_wanted(args):
-        raise _UsageError(
-            "cascade-theory: error: --json is not available with collision-model options; "
-            "use sigma --json (one line per point) or --format csv"
         )
 
 
@@ -980,51 +975,27 @@ def _binary_table(args: argparse.Namespace) -> int:
 
 
 def _model_table(args: argparse.Namespace, digits: int) -> int:
-    """``table`` with collision-model options: one row per point, computed in turn."""
-    from .atomic import write_atomic
-    from .exponent import sigma
-    from .tables import Table, render
+    """``table`` with collision-model options: one row per model, on ``--workers``."""
+    from contextlib import nullcontext
 
-    models = _models(args)  # every point validated before any work
-    _table_budget(args, len(models), digits, 1)
+    from .tables import model_table
+
+    models = [model for _, model in _models(args)]  # every point validated before any work
+    workers = _workers(args.workers)
+    predicted = _table_budget(args, len(models), digits, workers)
     out = _out_path(args.out, "out")
-    rows, bounds = [], []
-    for (d, lam, r), model in models:
-        if args.certified:
-            lower, upper, _ = _model_enclosure(model, digits)
-            rows.append((d, lam, r, _proved_digits(lower, upper, digits)))
-            bounds.append((lower, upper))
-        else:
-            rows.append((d, lam, r, mpmath.nstr(sigma(model, digits=digits), digits)))
-    fixed = {k: v for k, v in models[0][1].as_dict().items() if k not in ("d", "lam", "r")}
-    how = "digits proved by an Arb enclosure" if args.certified else "verified root"
-    table = Table(
-        "sigma-model",
-        f"Tail exponent $\\sigma$ of the collision model {models[0][1].name}, {digits} digits.",
-        f"sigma of {strict_json(fixed)}, {how}, {digits} significant digits",
-        ("$d$", "$\\lambda$", "$r$", "$\\sigma$"),
-        ("d", "lam", "r", "sigma"),
-        tuple(rows),
-        tuple(bounds) if args.certified else None,
-    )
-    text = render(table, args.format)
-    if out is not None:
-        write_atomic(out, text)
-    else:
-        sys.stdout.write(text)
+    bar, update = _progress_bar("sigma models") if sys.stderr.isatty() else (nullcontext(), None)
+    with bar:
+        table, seconds = _timed(
+            model_table,
+            models,
+            digits=digits,
+            certified=args.certified,
+            workers=workers,
+            progress=update,
+        )
+    _write_table(args, table, out, _with_timing({"digits": digits}, predicted, seconds))
     return 0
-
-
-def _proved_digits(lower: str, upper: str, digits: int) -> str:
-    """The most digits (at most ``digits``) both ends of an enclosure round to alike."""
-    from .precision import decimal_nearest
-
-    with mpmath.workdps(digits + 10):
-        lo, hi = mpmath.mpf(lower), mpmath.mpf(upper)
-        for n in range(digits, 0, -1):
-            if decimal_nearest(lo, n) == decimal_nearest(hi, n):
-                return decimal_nearest(lo, n)
-    raise VerificationError(f"enclosure [{lower}, {upper}] proves no digit")
 
 
 def _args_tables(p: argparse.ArgumentParser) -> None:

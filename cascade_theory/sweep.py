@@ -37,6 +37,7 @@ __all__ = [
     "grid_points",
     "ignore_sigint",
     "local_pool",
+    "model_task",
     "parse_axis",
     "parse_exact",
     "run_tasks",
@@ -119,6 +120,36 @@ def sigma_task(args: tuple[Fraction, Fraction, Fraction, int, bool]) -> dict:
     }
     if certified:  # Ziv: the enclosure is tightened until it proves all ``digits``
         row["certified"], enc = sigma_certified_digits(P, digits=digits)
+        row["lower"] = decimal_outward(enc.lower, digits + 5, "down")
+        row["upper"] = decimal_outward(enc.upper, digits + 5, "up")
+    return row
+
+
+def model_task(args: tuple[str, int, bool]) -> dict:
+    """One collision model, given by its text form: sigma (and its proved digits) as strings.
+
+    The model travels as text (:meth:`~cascade_theory.collision.CollisionModel.text`),
+    so a task pickles to any executor; certified, the digits are correctly
+    rounded and proved (Ziv's loop of :func:`~cascade_theory.sigma_certified_digits`).
+
+    Examples
+    --------
+    >>> sigma_task_row = model_task(("d=3 lam=1 r=uniform:1/2:1/2", 10, False))
+    >>> sigma_task_row["sigma"]  # a point law: the paper's sigma(3, 1, 1/2) = 5.437695108
+    '5.437695108'
+    """
+    from .collision import parse_model
+    from .exponent import sigma, sigma_certified_digits
+    from .precision import decimal_outward
+
+    text, digits, certified = args
+    model = parse_model(text)
+    row = {
+        "model": text,
+        "sigma": mpmath.nstr(sigma(model, digits=digits), digits, strip_zeros=False),
+    }
+    if certified:
+        row["certified"], enc = sigma_certified_digits(model, digits=digits)
         row["lower"] = decimal_outward(enc.lower, digits + 5, "down")
         row["upper"] = decimal_outward(enc.upper, digits + 5, "up")
     return row

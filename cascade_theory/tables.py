@@ -24,7 +24,7 @@ import mpmath
 from . import __version__
 from .atomic import write_atomic
 from .params import ParameterError, check_digits
-from .sweep import grid_points, sweep_sigma
+from .sweep import grid_points, model_task, run_tasks, sweep_sigma
 
 __all__ = [
     "FORMATS",
@@ -33,6 +33,7 @@ __all__ = [
     "changed_tables",
     "exact_decimal",
     "kappa_table",
+    "model_table",
     "proven_digits",
     "publication_tables",
     "render",
@@ -283,6 +284,116 @@ def sigma_table(
         ("d", "lam", "r", "sigma"),
         tuple(out),
         tuple((row["lower"], row["upper"]) for row in rows) if certified else None,
+    )
+
+
+def _model_cells(model) -> list[tuple[str, str, str]]:
+    """``(header, LaTeX header, exact value)`` of each scalar parameter of a model.
+
+    Read from :meth:`~cascade_theory.collision.CollisionModel.as_dict`: ``d``,
+    ``lam``, a fixed ``r`` or the parameters of its law (``lo``, ``hi``; ``a``,
+    ``b``; ``r_k`` and ``w_k`` of a finite law), an angle law's ``k``, and a
+    mixture's ``m_k``, ``x_k``, ``R_k``: one numeric column each.
+    """
+    data = model.as_dict()
+    cells = [("d", "$d$", data["d"]), ("lam", "$\\lambda$", data["lam"])]
+    law = data.get("r")
+    if isinstance(law, str):
+        cells.append(("r", "$r$", law))
+    elif isinstance(law, list):  # a finite law given as lists (values and weights)
+        for k, (v, w) in enumerate(zip(law, data.get("weights", []), strict=True), 1):
+            cells += [(f"r_{k}", f"$r_{k}$", v), (f"w_{k}", f"$w_{k}$", w)]
+    elif isinstance(law, dict):
+        for key, value in law.items():
+            if key == "law":
+                continue
+            if isinstance(value, list):
+                for k, v in enumerate(value, 1):
+                    cells.append((f"{key}_{k}", f"${key[0]}_{k}$", v))
+            else:
+                cells.append(
+                    (key, f"$r_\\mathrm{{{key}}}$" if key in ("lo", "hi") else f"${key}$", value)
+                )
+    angle = data.get("angle_law")
+    if isinstance(angle, dict) and "k" in angle:
+        cells.append(("k", "$k$", angle["k"]))
+    for key, symbol in (("masses", "m"), ("fractions", "x"), ("radii", "R")):
+        for k, v in enumerate(data.get(key, []), 1):
+            cells.append((f"{symbol}_{k}", f"${symbol}_{k}$", v))
+    return cells
+
+
+def _number_cell(value: str) -> str:
+    """An exact parameter as a table cell: a decimal, or ``{a/b}`` (text in an ``S`` column)."""
+    text = exact_decimal(Fraction(value))
+    return f"{{{text}}}" if "/" in text else text
+
+
+def model_table(
+    models: Sequence,
+    *,
+    digits: int = 15,
+    certified: bool = False,
+    name: str = "sigma-model",
+    executor: Executor | None = None,
+    workers: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> Table:
+    """Sigma of collision models, one row per model, a numeric column per parameter.
+
+    Every door's model works here (any mix of families: the columns are the
+    union of their parameters, blank where a model has none).  Certified, the
+    printed digits are exactly ``digits``, correctly rounded and proved by the
+    enclosure in ``bounds``; otherwise the verified root to ``digits`` digits.
+
+    Parameters
+    ----------
+    models : sequence of CollisionModel or str
+        The models, or their text forms (:func:`~cascade_theory.collision.parse_model`).
+    digits, certified, name, executor, workers, progress
+        As for :func:`sigma_table`.
+
+    Examples
+    --------
+    >>> from cascade_theory.collision import parse_model
+    >>> t = model_table([parse_model("d=3 lam=1 r=uniform:1/2:1/2")], digits=6, workers=1)
+    >>> t.headers, t.rows  # a point law is the paper's sigma(3, 1, 1/2) = 5.4376951
+    (('d', 'lam', 'lo', 'hi', 'sigma'), (('3', '1', '0.5', '0.5', '5.43770'),))
+    """
+    from .collision import is_model, parse_model
+
+    digits = check_digits(digits)
+    models = [m if is_model(m) else parse_model(m) for m in models]  # all read before any work
+    if not models:
+        raise ParameterError("models", [], "at least one collision model")
+    tasks = [(m.text(), digits, certified) for m in models]
+    results = run_tasks(model_task, tasks, executor=executor, workers=workers, progress=progress)
+    columns: dict[str, str] = {}
+    per_model = []
+    for m in models:
+        cells = _model_cells(m)
+        per_model.append({h: v for h, _, v in cells})
+        for h, latex, _ in cells:
+            columns.setdefault(h, latex)
+    rows = []
+    for values, result in zip(per_model, results, strict=True):
+        cells = [_number_cell(values[h]) if h in values else "{}" for h in columns]
+        rows.append((*cells, result["certified"] if certified else result["sigma"]))
+    titles = list(dict.fromkeys(m.title for m in models))
+    how = (
+        "digits proved by an Arb enclosure" if certified else "root verified at a second precision"
+    )
+    words = " and ".join(titles)
+    return Table(
+        name,
+        f"Tail exponent $\\sigma$ of {words}, "
+        f"{'certified, ' if certified else ''}{digits} significant digits.",
+        f"sigma of {', '.join(dict.fromkeys(m.name for m in models))} models, {how}, "
+        f"{digits} significant digits",
+        (*columns.values(), "$\\sigma$"),
+        (*columns, "sigma"),
+        tuple(rows),
+        tuple((r["lower"], r["upper"]) for r in results) if certified else None,
     )
 
 

@@ -110,6 +110,7 @@ class AngleModel(CollisionModel):
     """
 
     name = "angle-law"
+    title = "an impact-angle law"
 
     def __init__(self, d: object, lam: object, r: object, law: object) -> None:
         self.d = check_dimension(d)

@@ -56,6 +56,7 @@ class RestitutionMixture(CollisionModel):
     """
 
     name = "restitution-mixture"
+    title = "a finite law of restitution coefficients"
 
     def __init__(
         self, d: object, lam: object, rs: Sequence[object], weights: Sequence[object]

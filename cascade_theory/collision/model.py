@@ -49,11 +49,15 @@ class CollisionModel(abc.ABC):
         Homogeneity index of the rate ``v^lam``.
     name : str
         Short name of the model family (``"paper"``, ...).
+    title : str
+        The family in words, for captions and headings.
     """
 
     d: Fraction
     lam: Fraction
     name: str = "abstract"
+    title: str = "a collision model"
+    """The model in words, for captions (``"a random restitution coefficient"``)."""
 
     @abc.abstractmethod
     def event_average_mp(self, fn: Callable) -> mpmath.mpf:

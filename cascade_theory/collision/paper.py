@@ -43,6 +43,7 @@ class PaperModel(ParamsModel):
     """
 
     name = "paper"
+    title = "the paper's model"
     m_s_mp = staticmethod(m_s)
     """``M_s(mu, p)`` in mpmath (:func:`~cascade_theory.collision.m_s`), for the proofs."""
     m_s_arb = staticmethod(m_s_arb)

@@ -347,6 +347,7 @@ class RandomRestitutionModel(CollisionModel):
     """
 
     name = "random-restitution"
+    title = "a random restitution coefficient"
 
     def __init__(self, d: object, lam: object, law: object) -> None:
         self.d = check_dimension(d)
@@ -730,6 +731,7 @@ class AdiabaticModel(CollisionModel):
     """
 
     name = "adiabatic-velocity-dependent"
+    title = "a velocity-dependent restitution frozen at one speed"
 
     def __init__(self, d: object, lam: object, law: object, v: object) -> None:
         self.d = check_dimension(d)
@@ -814,6 +816,7 @@ class ViscoelasticModel(CollisionModel):
     """
 
     name = "viscoelastic"
+    title = "viscoelastic (velocity-dependent) restitution"
 
     def __init__(self, d: object, lam: object, law: object, g_max: object = 1) -> None:
         self.d = check_dimension(d)

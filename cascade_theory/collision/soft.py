@@ -182,6 +182,7 @@ class SoftPotentialModel(CollisionModel):
     """
 
     name = "soft"
+    title = "a soft potential"
 
     def __init__(self, d: object, lam: object, r: object = 0) -> None:
         self.d = check_dimension(d)

@@ -164,6 +164,7 @@ class SpeciesMixture(ParamsModel):
     """
 
     name = "species-mixture"
+    title = "a mixture of particle species"
 
     def __init__(
         self,
