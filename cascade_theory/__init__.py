@@ -13,6 +13,8 @@ Examples
 4.14921916662
 """
 
+__version__ = "0.1.0"  # first: the tables (imported below) print it
+
 from .collision import (
     AngleModel,
     BetaLaw,
@@ -23,7 +25,10 @@ from .collision import (
     RestitutionMixture,
     SoftPotentialModel,
     UniformLaw,
+    parse_model,
     parse_restitution,
+    register_law,
+    restitution_model,
 )
 from .collision.species import SpeciesMixture, sigma_species_certified
 from .cutoff import a_n, dphi, g, h, one_minus_phi, phi
@@ -39,6 +44,7 @@ from .exponent import (
 )
 from .params import InexactInputWarning, ParameterError, Params
 from .precision import VerificationError
+from .tables import model_table, sigma_table
 
 __all__ = [
     "AngleModel",
@@ -60,10 +66,14 @@ __all__ = [
     "dphi",
     "g",
     "h",
+    "model_table",
     "one_minus_phi",
+    "parse_model",
     "parse_restitution",
     "phi",
     "quasi_elastic_kappa",
+    "register_law",
+    "restitution_model",
     "root_function",
     "sigma",
     "sigma_bounds",
@@ -71,6 +81,5 @@ __all__ = [
     "sigma_enclosure",
     "sigma_quasi_elastic",
     "sigma_species_certified",
+    "sigma_table",
 ]
-
-__version__ = "0.1.0"

@@ -391,6 +391,12 @@ def _sigma_point(shown: tuple[str, str, str], P, digits: int, args, *, single: b
 # ------------------------------------------------------ collision models ----
 
 
+CERTIFIED_MODELS = (
+    "certified models: every model with an exponent (the paper's, soft potentials, power "
+    "angle laws, laws of r, species mixtures); a velocity-dependent r has none"
+)
+
+
 def _model_wanted(args: argparse.Namespace) -> bool:
     """Whether the options spell a model other than the paper's ``0 <= lam <= 1``."""
     from .collision import is_law_text
@@ -411,6 +417,19 @@ def _models(args: argparse.Namespace) -> list[tuple[tuple[str, str, str], object
 
     if not _model_wanted(args):
         return None
+    if args.masses and (args.angle or is_law_text(args.r)):
+        raise _UsageError(
+            "cascade-theory: error: --masses combines with neither --angle nor a random --r "
+            "(one model at a time)"
+        )
+    if args.angle and is_law_text(args.r):
+        raise _UsageError(
+            "cascade-theory: error: --angle combines with a number --r only (one model at a time)"
+        )
+    if (args.fractions or args.radii) and not args.masses:
+        raise _UsageError("cascade-theory: error: --fractions and --radii need --masses")
+    if args.masses and not args.fractions:
+        raise _UsageError("cascade-theory: error: --masses needs --fractions (summing to 1)")
     rs = [(args.r.strip(), args.r.strip())] if is_law_text(args.r) else _axis(args.r, "r")
     axes = [_axis(args.d, "d"), _axis(args.lam, "lam"), rs]
     extra = {"angle": args.angle, "masses": args.masses}
@@ -427,8 +446,8 @@ def _models(args: argparse.Namespace) -> list[tuple[tuple[str, str, str], object
             raise ParameterError(exc.name, typed[exc.name], exc.allowed, exc.reason) from None
         if args.certified and not model.certifiable:
             raise _UsageError(
-                f"cascade-theory: error: --certified: the {model.name} model has no Arb "
-                "root function (a user's function); sigma without --certified is verified"
+                f"cascade-theory: error: --certified: the {model.name} model has no Arb root "
+                f"function; {CERTIFIED_MODELS}"
             )
         out.append((shown, model))
     return out

@@ -105,7 +105,7 @@ class _OtherModel(CollisionModel):
 
 
 def test_gas_and_bins_refuse_other_collision_models():
-    with pytest.raises(ParameterError, match="PaperModel"):
+    with pytest.raises(ParameterError, match="the gas engine cannot run"):
         GasState(10, model=_OtherModel(), seed=1)
 
 

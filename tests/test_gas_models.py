@@ -272,7 +272,6 @@ def test_gas_scene_runs_the_model_of_its_collision_table(table, model):
     ("table", "engine", "key"),
     [
         ({"angle_law": "power:2"}, "gas", "collision.angle_law"),
-        ({"masses": [1, 2], "fractions": ["0.5", "0.5"]}, "cascade", "collision.masses"),
         ({"masses": [1, 2], "fractions": ["0.5", "0.6"]}, "gas", r"collision \(fractions\)"),
         ({"masses": [1, 0], "fractions": ["0.5", "0.5"]}, "gas", r"collision \(masses\)"),
         ({"masses": [1, 2]}, "gas", "collision"),
@@ -307,5 +306,5 @@ def test_bad_tables_are_refused_naming_the_key(table, engine, key):
 def test_gas_refuses_models_it_cannot_run():
     from cascade_theory.collision import AngleModel, PowerAngleLaw
 
-    with pytest.raises(ParameterError, match="PaperModel"):
+    with pytest.raises(ParameterError, match="the gas engine cannot run the angle-law model"):
         GasState(10, model=AngleModel(2, 1, 0, PowerAngleLaw(1)), seed=1)

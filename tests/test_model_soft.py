@@ -111,10 +111,11 @@ def test_grazing_limit_two_ways(d, r):
 
 
 def test_paper_model_still_refuses_negative_lam():
+    # the paper's model is 0 <= lam <= 1; sigma(3, "-0.5", 0) is the soft potential since
+    # issue 25 (the CLI's reading), tested in tests/test_model_doors.py
     with pytest.raises(ParameterError, match="lam"):
         PaperModel(3, "-0.5", 0)
-    with pytest.raises(ParameterError, match="lam"):
-        sigma(3, "-0.5", 0)
+    assert sigma(3, "-0.5", 0, digits=15) == sigma(SoftPotentialModel(3, "-0.5", 0), digits=15)
 
 
 @pytest.mark.parametrize("lam", [-1, "-1.5"])

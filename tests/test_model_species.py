@@ -18,12 +18,12 @@ from cascade_theory.collision import angular_weight
 from cascade_theory.collision.species import (
     SpeciesMixture,
     binary_mixture_table,
-    mixture_cascade,
     render_binary_table,
     sigma_species_certified,
     species_stretching_expressions,
 )
 from cascade_theory.precision import arb_workdps
+from cascade_theory.sim.cascade import mixture_cascade
 
 TABLES = Path(__file__).resolve().parent.parent / "tables"
 

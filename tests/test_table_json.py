@@ -122,8 +122,8 @@ def test_out_writes_the_json_file(tmp_path):
         (("--d", "3", "--lam", "1", "--r", "0", "--digits", "200000"),
          "one sigma is predicted to take"),
         (("--binary-mixtures",), "--json is not available with --binary-mixtures"),
-        (("--d", "3", "--lam", "1", "--r", "0", "--masses", "1,2", "--fractions", "0.5,0.5"),
-         "--json is not available with collision-model options"),
+        (("--d", "3", "--lam", "1", "--r", "0", "--masses", "1,2"),
+         "--masses needs --fractions"),  # --json of a model table works since issue 25
     ],
 )  # fmt: skip
 def test_bad_input_exits_2_with_one_line(args, needle):

@@ -36,6 +36,7 @@ from .registry import (
     parse_angle,
     parse_law,
     parse_model,
+    parse_restitution,
     register_law,
     unregister_law,
 )
@@ -44,7 +45,6 @@ from .restitution import (
     PointLaw,
     RandomRestitutionModel,
     UniformLaw,
-    parse_restitution,
     restitution_model,
 )
 from .rule import (

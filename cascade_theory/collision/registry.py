@@ -47,6 +47,7 @@ __all__ = [
     "parse_angle",
     "parse_law",
     "parse_model",
+    "parse_restitution",
     "register_law",
     "unregister_law",
 ]
@@ -180,6 +181,38 @@ def parse_law(text: object):
         raise ParameterError(
             "r", text, _spellings(), f"wrong number of arguments for {name}"
         ) from None
+
+
+def parse_restitution(text: str):
+    """Read a restitution law: ``"0.5"``, ``"uniform:LO:HI"``, ``"beta:A:B"`` (exact decimals).
+
+    ``"values:R1,R2,...:weights:W1,W2,..."`` is the finite law (``r = R_k`` with
+    probability ``W_k / sum W``, the weights exact and positive), the spelling of
+    a scene's ``{values = [...], weights = [...]}``.  ``"viscoelastic:C1:C2"``
+    is the velocity-dependent law ``r(g_n)``; it has no exponent of its own
+    (:func:`restitution_model` gives a model that only the cascade engine can use).
+
+    Raises
+    ------
+    ParameterError
+        ``r`` names an unknown law or a value out of range (the error names it).
+
+    Examples
+    --------
+    >>> parse_restitution("uniform:0:0.5")
+    UniformLaw(lo=Fraction(0, 1), hi=Fraction(1, 2))
+    >>> parse_restitution("0.25")
+    PointLaw(r=Fraction(1, 4))
+    >>> parse_restitution("values:0.2,0.8:weights:1,3").as_dict()
+    {'law': 'finite', 'values': ['1/5', '4/5'], 'weights': ['1/4', '3/4']}
+    >>> parse_restitution("viscoelastic:0.9:0")
+    ViscoelasticLaw(C1=Fraction(9, 10), C2=Fraction(0, 1))
+    >>> parse_restitution("gauss:0:1")
+    Traceback (most recent call last):
+    ...
+    cascade_theory.params.ParameterError: r = gauss:0:1 is out of range: allowed ...
+    """
+    return parse_law(text)
 
 
 def parse_angle(text: object) -> PowerAngleLaw:
@@ -326,7 +359,19 @@ def model_from_table(table: dict, d: object, lam: object, r: object) -> Collisio
             return FiniteLaw(v.get("values", []), v.get("weights", [])).model(d, lam)
 
         return _scene_value(finite, value, "collision.restitution")
-    for key in ("masses", "fractions", "radii"):
+    species = [k for k in ("masses", "fractions", "radii") if k in table]
+    if "angle_law" in table:
+        angle = table["angle_law"]
+        name, _, k = str(angle).partition(":")
+        if name != "power" or not k:
+            raise ParameterError("collision.angle_law", angle, '"power:K" (w = mu^K)')
+        if is_law_text(value) or species:
+            raise ParameterError(
+                "collision.angle_law", angle, "a fixed r (no restitution law, no masses) with it"
+            )
+    if species and is_law_text(value):
+        raise ParameterError("collision.restitution", value, "a fixed r with a species mixture")
+    for key in species:
         if key in table:
             if not isinstance(table[key], list):
                 raise ParameterError(f"collision.{key}", table[key], "a list", kind="type")

@@ -15,9 +15,9 @@ the closed form of Eq. (main) (Euler's integral), hence
 the second is a one-dimensional integral over ``r`` (mpmath tanh-sinh for the
 value, ``flint.acb.integral`` for the proof).  Laws: :class:`UniformLaw`,
 :class:`BetaLaw`, :class:`PointLaw`; the finite law :class:`FiniteLaw` is the model
-:class:`~cascade_theory.collision.RestitutionMixture`.  :func:`parse_restitution`
-reads ``"uniform:LO:HI"``, ``"beta:A:B"``, ``"values:R1,R2:weights:W1,W2"``,
-``"viscoelastic:C1:C2"`` or a number.
+:class:`~cascade_theory.collision.RestitutionMixture`.
+:func:`~cascade_theory.collision.parse_restitution` reads ``"uniform:LO:HI"``,
+``"beta:A:B"``, ``"values:R1,R2:weights:W1,W2"``, ``"viscoelastic:C1:C2"`` or a number.
 
 Velocity-dependent restitution ``r(g_n)`` (:class:`ViscoelasticLaw` or any
 object with ``r_np``/``r_mp``) has no exact power law: :class:`AdiabaticModel`
@@ -63,7 +63,6 @@ __all__ = [
     "UniformLaw",
     "ViscoelasticLaw",
     "ViscoelasticModel",
-    "parse_restitution",
     "restitution_model",
 ]
 
@@ -125,7 +124,7 @@ class FiniteLaw:
             raise ParameterError(
                 "weights", ws, f"one positive weight per restitution value ({len(vs)})"
             )
-        rs = tuple(check_restitution(v, "values") for v in vs)
+        rs = tuple(check_restitution(v, "r") for v in vs)
         ws_ = [exact(w, "weights") for w in ws]
         if any(w <= 0 for w in ws_):
             raise ParameterError("weights", ws, "positive numbers")
@@ -591,52 +590,18 @@ def _beta_mean_hyp(s: flint.arb, b: flint.arb, c: flint.arb, law: BetaLaw) -> fl
     return (low + high) * (-log_beta).exp()
 
 
-def parse_restitution(text: str) -> PointLaw | UniformLaw | BetaLaw | FiniteLaw | ViscoelasticLaw:
-    """Read a restitution law: ``"0.5"``, ``"uniform:LO:HI"``, ``"beta:A:B"`` (exact decimals).
-
-    ``"values:R1,R2,...:weights:W1,W2,..."`` is the finite law (``r = R_k`` with
-    probability ``W_k / sum W``, the weights exact and positive), the spelling of
-    a scene's ``{values = [...], weights = [...]}``.  ``"viscoelastic:C1:C2"``
-    is the velocity-dependent law ``r(g_n)``; it has no exponent of its own
-    (:func:`restitution_model` gives a model that only the cascade engine can use).
-
-    Raises
-    ------
-    ParameterError
-        ``r`` names an unknown law or a value out of range (the error names it).
-
-    Examples
-    --------
-    >>> parse_restitution("uniform:0:0.5")
-    UniformLaw(lo=Fraction(0, 1), hi=Fraction(1, 2))
-    >>> parse_restitution("0.25")
-    PointLaw(r=Fraction(1, 4))
-    >>> parse_restitution("values:0.2,0.8:weights:1,3").as_dict()
-    {'law': 'finite', 'values': ['1/5', '4/5'], 'weights': ['1/4', '3/4']}
-    >>> parse_restitution("viscoelastic:0.9:0")
-    ViscoelasticLaw(C1=Fraction(9, 10), C2=Fraction(0, 1))
-    >>> parse_restitution("gauss:0:1")
-    Traceback (most recent call last):
-    ...
-    cascade_theory.params.ParameterError: r = gauss:0:1 is out of range: allowed ...
-    """
-    from .registry import parse_law  # lazy: the registry reads the laws defined here
-
-    return parse_law(text)
-
-
 def restitution_model(d: object, lam: object, law: object) -> CollisionModel:
     """The collision model of a restitution law: the paper's (or soft) for a point law.
 
     Examples
     --------
-    >>> restitution_model(3, 1, parse_restitution("0.5"))
+    >>> restitution_model(3, 1, PointLaw("0.5"))
     PaperModel(d=3, lam=1, r=1/2)
-    >>> restitution_model(3, 1, parse_restitution("beta:2:3")).name
+    >>> restitution_model(3, 1, BetaLaw(2, 3)).name
     'random-restitution'
-    >>> restitution_model(3, 1, parse_restitution("viscoelastic:0.9:0")).name
+    >>> restitution_model(3, 1, ViscoelasticLaw("0.9", 0)).name
     'viscoelastic'
-    >>> restitution_model(3, 1, parse_restitution("values:0.2,0.8:weights:1,3")).weights
+    >>> restitution_model(3, 1, FiniteLaw(["0.2", "0.8"], [1, 3])).weights
     (Fraction(1, 4), Fraction(3, 4))
     """
     if not callable(getattr(law, "model", None)):

@@ -67,7 +67,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from fractions import Fraction
 
 import flint
@@ -81,11 +81,9 @@ from .impact import impact_average_mp
 from .model import CollisionModel, ParamsModel, gas_runs, gas_view
 
 __all__ = [
-    "MixtureCascade",
     "SpeciesEnclosure",
     "SpeciesMixture",
     "binary_mixture_table",
-    "mixture_cascade",
     "render_binary_table",
     "sigma_species_certified",
     "species_stretching_expressions",
@@ -469,14 +467,15 @@ class SpeciesMixture(ParamsModel):
         }
 
     def paper_reduction(self) -> CollisionModel | None:
-        """The paper's model when every species has the same mass and radius.
+        """The paper's model when every species has the same mass (any radii, any fractions).
 
-        Then ``a_kj = (1 + r)/2 = q`` and ``c_kj = (1 - r)/2 = p`` for every pair
-        and the rates are equal, so each line sees the paper's collision rule.
+        Then ``a_kj = (1 + r)/2 = q`` and ``c_kj = (1 - r)/2 = p`` for every pair, so
+        ``T = b I + a P`` with ``P`` stochastic and ``G`` is Eq. (root) itself (module
+        docstring); the radii change the rates, not the exponent.
         """
         from .paper import PaperModel
 
-        if len(set(self.masses)) == 1 and len(set(self.radii)) == 1:
+        if len(set(self.masses)) == 1:
             return PaperModel(self.params)
         return None
 
@@ -633,18 +632,7 @@ def sigma_species_certified(
         extra = 10 if extra == 2 else 2 * extra
 
 
-# -- multi-species cascade Monte Carlo ------------------------------------------
-@dataclass
-class MixtureCascade:
-    """Per-batch, per-species speed histograms of the weighted multi-species cascade."""
-
-    edges: np.ndarray
-    counts: np.ndarray  # shape (batches, K, bins)
-    events: int
-    window: tuple[float, float]
-    fits: dict = field(default_factory=dict)
-
-
+# -- the multi-species cascade's tables (the engine: sim.cascade.mixture_cascade) ---------
 def _cascade_tables(model: SpeciesMixture, s0: float) -> tuple[np.ndarray, ...]:
     """Target-choice probabilities (cumulative), ``a``, ``c``, rates, Perron vector of ``T(s0)``."""
     x = np.array([float(f) for f in model.fractions])
@@ -658,59 +646,6 @@ def _cascade_tables(model: SpeciesMixture, s0: float) -> tuple[np.ndarray, ...]:
     vals, vecs = np.linalg.eig(np.array(T.tolist(), dtype=float))
     h = np.abs(vecs[:, int(np.argmax(vals.real))].real)  # T(s0) h = rho h, h > 0
     return cum, a, c, rate, h / h.max()
-
-
-def mixture_cascade(
-    model: SpeciesMixture,
-    lines: int = 20000,
-    batches: int = 10,
-    *,
-    seed: int = 0,
-    v_min: float = 1e-7,
-    window: tuple[float, float] = (1e-5, 1e-2),
-    s0: float = 1.5,
-) -> MixtureCascade:
-    """The linear tail process of the mixture, followed one weighted line per source particle.
-
-    As :mod:`cascade_theory.sim.cascade` for one species: at each event the line
-    continues as the struck target (``alpha``, species ``j``) with probability
-    ``alpha^s0 h_j/(alpha^s0 h_j + beta^s0 h_k)``, else as the projectile
-    (``beta``, species ``k``), its weight divided by that probability, so the
-    expected weighted occupation is that of the full branching process whatever
-    the choice.  ``h`` is the Perron vector of ``T(s0)`` at the fixed
-    ``s0 = 3/2`` (not the answer): it balances the weights across species, as
-    ``s0`` balances them across speeds.  Lines can move *up*
-    (``alpha > 1`` for a heavy projectile), but never by more than
-    ``(1 + r)^(K-1)`` overall (module docstring), so a line stopped below
-    ``v_min`` could not have come back above ``2^(K-1) v_min``: the sink
-    disturbs nothing in a window above that.
-    The fit (sim.observe's batch estimator) is made on the total and on each
-    species: ``fits["total"]``, ``fits[k]``.
-
-    Examples
-    --------
-    >>> res = mixture_cascade(SpeciesMixture(3, 1, 0, [1, 2], ["0.5", "0.5"]), 2000, 4,
-    ...                       v_min=1e-5, window=(1e-4, 1e-2))
-    >>> 5.0 < res.fits["total"]["sigma_estimate"] < 5.5
-    True
-    """
-    from ..sim.cascade import species_batch  # lazy: sims sit downstream
-    from ..sim.observe import batch_tail_exponent, log_edges
-
-    edges = log_edges(v_min, 10.0, per_decade=10)
-    rng = np.random.default_rng(seed)
-    tables = _cascade_tables(model, s0)
-    runs = [
-        species_batch(model, rng, max(1, lines // batches), edges, v_min, s0, tables)
-        for _ in range(batches)
-    ]
-    counts = np.array([c for c, _ in runs])
-    out = MixtureCascade(edges, counts, sum(e for _, e in runs), window)
-    d = float(model.d)
-    out.fits["total"] = batch_tail_exponent(counts.sum(axis=1), edges, d, window)
-    for k in range(model.K):
-        out.fits[k] = batch_tail_exponent(counts[:, k, :], edges, d, window)
-    return out
 
 
 # -- the binary-mixture table ----------------------------------------------------

@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -34,7 +35,16 @@ from ..collision import CollisionModel
 from .observe import batch_tail_exponent, log_edges
 from .scene import Scene
 
-__all__ = ["S0", "local_slopes", "run", "run_cascade", "run_cooling_cascade", "species_batch"]
+__all__ = [
+    "S0",
+    "MixtureCascade",
+    "local_slopes",
+    "mixture_cascade",
+    "run",
+    "run_cascade",
+    "run_cooling_cascade",
+    "species_batch",
+]
 
 S0 = 1.5
 
@@ -67,7 +77,7 @@ def _batch(rng, n: int, model: CollisionModel, V: float, v_min: float, edges, m:
 def species_batch(model, rng, n, edges, v_min, s0, tables, V=1.0) -> tuple[np.ndarray, int]:
     """Mixture lines from speed ``V`` (species by fraction) down to ``v_min``, per species.
 
-    The multi-species line of :func:`~cascade_theory.collision.species.mixture_cascade`:
+    The multi-species line of :func:`mixture_cascade`:
     at each event the target species ``j`` is drawn by the pair rates, then the
     line continues as the struck target (``alpha``, species ``j``) or the
     projectile (``beta``, species ``k``) with the balancing weights of the
@@ -102,6 +112,68 @@ def species_batch(model, rng, n, edges, v_min, s0, tables, V=1.0) -> tuple[np.nd
         alive = v >= v_min
         v, w, sp = v[alive], w[alive], sp[alive]
     return counts, events
+
+
+@dataclass
+class MixtureCascade:
+    """Per-batch, per-species speed histograms of the weighted multi-species cascade."""
+
+    edges: np.ndarray
+    counts: np.ndarray  # shape (batches, K, bins)
+    events: int
+    window: tuple[float, float]
+    fits: dict = field(default_factory=dict)
+
+
+def mixture_cascade(
+    model: CollisionModel,
+    lines: int = 20000,
+    batches: int = 10,
+    *,
+    seed: int = 0,
+    v_min: float = 1e-7,
+    window: tuple[float, float] = (1e-5, 1e-2),
+    s0: float = 1.5,
+) -> MixtureCascade:
+    """The linear tail process of the mixture, followed one weighted line per source particle.
+
+    As :mod:`cascade_theory.sim.cascade` for one species: at each event the line
+    continues as the struck target (``alpha``, species ``j``) with probability
+    ``alpha^s0 h_j/(alpha^s0 h_j + beta^s0 h_k)``, else as the projectile
+    (``beta``, species ``k``), its weight divided by that probability, so the
+    expected weighted occupation is that of the full branching process whatever
+    the choice.  ``h`` is the Perron vector of ``T(s0)`` at the fixed
+    ``s0 = 3/2`` (not the answer): it balances the weights across species, as
+    ``s0`` balances them across speeds.  Lines can move *up*
+    (``alpha > 1`` for a heavy projectile), but never by more than
+    ``(1 + r)^(K-1)`` overall (module docstring), so a line stopped below
+    ``v_min`` could not have come back above ``2^(K-1) v_min``: the sink
+    disturbs nothing in a window above that.
+    The fit (sim.observe's batch estimator) is made on the total and on each
+    species: ``fits["total"]``, ``fits[k]``.
+
+    Examples
+    --------
+    >>> from cascade_theory.collision import SpeciesMixture
+    >>> res = mixture_cascade(SpeciesMixture(3, 1, 0, [1, 2], ["0.5", "0.5"]), 2000, 4,
+    ...                       v_min=1e-5, window=(1e-4, 1e-2))
+    >>> 5.0 < res.fits["total"]["sigma_estimate"] < 5.5
+    True
+    """
+    edges = log_edges(v_min, 10.0, per_decade=10)
+    rng = np.random.default_rng(seed)
+    tables = model.cascade_tables(s0)
+    runs = [
+        species_batch(model, rng, max(1, lines // batches), edges, v_min, s0, tables)
+        for _ in range(batches)
+    ]
+    counts = np.array([c for c, _ in runs])
+    out = MixtureCascade(edges, counts, sum(e for _, e in runs), window)
+    d = float(model.d)
+    out.fits["total"] = batch_tail_exponent(counts.sum(axis=1), edges, d, window)
+    for k in range(model.species_count):
+        out.fits[k] = batch_tail_exponent(counts[:, k, :], edges, d, window)
+    return out
 
 
 def local_slopes(

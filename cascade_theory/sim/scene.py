@@ -218,10 +218,14 @@ def _check_collision_engine(model, table: dict, engine: str) -> None:
     """Refuse a ``[collision]`` model the scene's engine cannot run (the model says which can)."""
     if engine not in model.engines:
         runs = ", ".join(f"model = {e}" for e in sorted(model.engines))
-        first = next(iter(table))
+        keys = [
+            k for k in ("angle_law", "masses", "fractions", "radii", "restitution") if k in table
+        ]
+        # the cascade and the gas read a table (name its key); the others run the paper's only
+        key = f"collision.{keys[0]}" if keys and engine in ("cascade", "gas") else "collision"
         raise ParameterError(
-            f"collision.{first}",
-            table[first],
+            key,
+            table[keys[0]] if key != "collision" else table,
             f"a scene whose engine runs the {model.name} model ({runs})",
             f"the {engine} engine cannot run it",
         )
