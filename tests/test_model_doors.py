@@ -297,25 +297,29 @@ def test_certified_sigma_lists_mixing_models_and_lam():
 
 # -- defect 8: a mixture cascade as a scene -----------------------------------------------------
 def test_a_cascade_scene_runs_a_species_mixture():
-    from cascade_theory.sim.run import run_scene
+    from cascade_theory.sim.run import simulate
 
     scene = scene_from_dict(
         {
             "scene": {
-                "name": "mix", "model": "cascade", "d": 2, "lam": 0, "r": 0.1, "lines": 6000,
-                "batches": 6, "v_min": 1e-5, "seed": 3,
+                "name": "mix", "model": "cascade", "d": 3, "lam": 0, "r": 0.5, "lines": 8000,
+                "batches": 10, "v_min": 1e-6, "seed": 3,
             },
-            "collision": {"masses": [1, 10], "fractions": ["0.5", "0.5"]},
+            "collision": {"masses": [1, 3], "fractions": ["0.8", "0.2"]},
             "observe": {"tail_exponent": True},
         }
     )  # fmt: skip
-    res = run_scene(scene)
-    model = SpeciesMixture(2, 0, "0.1", [1, 10], ["0.5", "0.5"])
-    expected = float(ct.sigma(model, digits=15))  # Perron root of T(s), checked elsewhere
-    paper = float(ct.sigma(2, 0, "0.1", digits=15))  # what a run that ignored the masses gives
+    res = simulate(scene)
+    model = SpeciesMixture(3, 0, "0.5", [1, 3], ["0.8", "0.2"])
+    exact = ct.sigma(model, digits=15)  # the Perron root of T(s), checked against Eq. (root)
     lo, hi = res["sigma_ci"]
-    assert lo <= expected <= hi
-    assert not lo <= paper <= hi  # the test tells the mixture from one species
+    assert lo <= float(exact) <= hi
+    # the tail amplitudes A ~ R^-1 y (Perron vector of T(s)^T), not the number fractions: a
+    # run that ignored the masses would give shares 0.8, 0.2; 4 standard errors of 10 batches
+    A0 = float(model.amplitudes(exact, 15)[0])
+    share, sem = res["species_share"][0], res["species_share_sem"][0]
+    assert abs(share - A0) < 4 * sem
+    assert abs(0.8 - A0) > 8 * sem
 
 
 def test_a_gas_only_key_is_refused_by_name_where_no_engine_runs_it():

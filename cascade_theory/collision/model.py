@@ -101,6 +101,10 @@ class CollisionModel(abc.ABC):
     #: (``"cascade"``, ``"gas"``, ``"bins"``); an engine asks, it never checks the class.
     engines: frozenset[str] = frozenset({"cascade"})
 
+    #: Whether the tail is a power law with one exponent (a velocity-dependent ``r`` has none:
+    #: its cascade measures local slopes).
+    has_exponent: bool = True
+
     @property
     def certifiable(self) -> bool:
         """Whether the model has an Arb root function, so that its exponent can be certified.

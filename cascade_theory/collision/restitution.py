@@ -782,6 +782,7 @@ class ViscoelasticModel(CollisionModel):
 
     name = "viscoelastic"
     title = "viscoelastic (velocity-dependent) restitution"
+    has_exponent = False
 
     def __init__(self, d: object, lam: object, law: object, g_max: object = 1) -> None:
         self.d = check_dimension(d)

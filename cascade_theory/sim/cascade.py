@@ -176,6 +176,20 @@ def mixture_cascade(
     return out
 
 
+def _species_shares(counts: np.ndarray, edges: np.ndarray, window: tuple) -> dict:
+    """Each species' share of the tail in the fit window: the batch mean and its standard error.
+
+    The shares estimate the tail amplitudes ``A_k`` (normalised to sum 1) of
+    :meth:`~cascade_theory.collision.species.SpeciesMixture.amplitudes`, since
+    every species has the same exponent.
+    """
+    inside = (edges[:-1] >= window[0]) & (edges[1:] <= window[1])
+    per = counts[:, :, inside].sum(axis=2)  # (batches, K)
+    share = per / per.sum(axis=1, keepdims=True)
+    sem = share.std(axis=0, ddof=1) / np.sqrt(share.shape[0])
+    return {"species_share": share.mean(axis=0).tolist(), "species_share_sem": sem.tolist()}
+
+
 def local_slopes(
     batch_counts: np.ndarray, edges: np.ndarray, model, window: tuple[float, float]
 ) -> list[dict]:
@@ -260,8 +274,10 @@ def run_cascade(scene: Scene, progress: Callable[[int, int], None] | None = None
         if K == 1:
             return _batch(rng, per, model, V, v_min, edges, m)
         counts, ev = species_batch(model, rng, per, edges, v_min, S0, tables, V)
+        species_counts.append(counts)
         return counts.sum(axis=0), ev  # the pooled tail: every species shares sigma
 
+    species_counts: list[np.ndarray] = []
     batch_counts = []
     events = 0
     interrupted = False
@@ -286,6 +302,10 @@ def run_cascade(scene: Scene, progress: Callable[[int, int], None] | None = None
         window = (10 * v_min, 1e-2 * V)
         out.update(batch_tail_exponent(counts, edges, scene.d, window))
         out["fit_rule"] = "cascade: [10 v_min V, 1e-2 V]"
+        if species_counts:
+            out.update(
+                _species_shares(np.array(species_counts[: len(batch_counts)]), edges, window)
+            )
         if hasattr(model, "local_model"):  # velocity-dependent r: no single exponent
             out["local_slopes"] = local_slopes(counts, edges, model, window)
     elif scene.observe.get("tail_exponent"):

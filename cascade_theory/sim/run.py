@@ -137,13 +137,10 @@ def sigma_theory(scene: Scene) -> float | None:
     3.27084
     """
     from ..exponent import sigma
-    from ..params import ParameterError
 
     if scene.collision_table:
-        try:
-            return float(sigma(scene.collision, digits=15))
-        except ParameterError:  # no single exponent (e.g. r depends on the impact speed)
-            return None
+        model = scene.collision  # no single exponent if r depends on the impact speed
+        return float(sigma(model, digits=15)) if model.has_exponent else None
     r = scene.r_exact if isinstance(scene.r_exact, str) else repr(scene.r)
     return float(sigma(repr(float(scene.d)), repr(scene.lam), r, digits=15))
 

@@ -143,11 +143,11 @@ class Scene:
 
         A ``[collision]`` table makes it the model it names (:func:`collision_model`).
         """
-        from ..collision import PaperModel
+        from ..collision import model_from_options
 
         if self.collision_table:
             return collision_model(self.collision_table, self.d, self.lam, self.r_exact)
-        return PaperModel(self.d, self.lam, self.r_exact)
+        return model_from_options(self.d, self.lam, self.r_exact)  # lam < 0: a soft potential
 
     def _repr_html_(self) -> str:
         from ..notebook import scene_html
@@ -251,7 +251,10 @@ def _check_scene(raw: dict) -> dict:
     check_keys(raw, DEFAULTS["scene"], "scene")
     sc = {**DEFAULTS["scene"], **raw}
     _check_model(sc)
-    check_number(sc["lam"], "scene.lam", 0, 1)
+    if sc["model"] == "cascade":  # soft potentials -1 < lam < 0 run on the linear cascade
+        check_number(sc["lam"], "scene.lam", -1, 1, lo_open=True)
+    else:
+        check_number(sc["lam"], "scene.lam", 0, 1)
     sc["r"], sc["r_exact"] = _restitution(sc["r"])
     for key, hi in (("particles", 10**8), ("seed", 2**32 - 1), ("lines", 10**9)):
         lo = {"particles": 2, "seed": 0, "lines": 1}[key]
