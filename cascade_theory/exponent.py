@@ -47,7 +47,19 @@ import mpmath
 import numpy as np
 
 from .collision import CollisionModel, PaperModel
-from .float_start import bracket_root, hyp2f1_near_one
+from .float_start import bracket_root
+from .main_equation import (
+    ARB_FROM,
+    ARB_GUARD,
+    FLOAT_D,
+    RISING_MAX,
+    SERIES_D,
+    MainEquation,
+    MainParams,
+    arb_to_mpf,
+    hyp2f1_minus_one_arb,
+    log10_ceil,
+)
 from .params import ParameterError, Params, check_digits, exact, warn_inexact
 from .precision import (
     VerificationError,
@@ -60,7 +72,12 @@ from .precision import (
 )
 
 __all__ = [
+    "ARB_FROM",
+    "ARB_GUARD",
+    "FLOAT_D",
+    "RISING_MAX",
     "SERIES_D",
+    "ClosedForm",
     "Enclosure",
     "Equation",
     "ModelEquation",
@@ -78,204 +95,14 @@ __all__ = [
 GUARD = 10
 """Guard digits carried by the solver beyond the requested ``digits``."""
 
-FLOAT_D = 10**15
-"""Largest d for the double-precision start: beyond, ``s + lam + d`` rounds s away in a double."""
+ClosedForm = Params | MainParams
+"""A point of Eq. (main): the paper's ``Params`` or, for any ``lam > -1``, ``MainParams``."""
 
-ARB_FROM = 300
-"""Digits from which :class:`Equation` evaluates 2F1 with Arb (faster than mpmath above)."""
+Equation = MainEquation
+"""The root function of Eq. (main) for one point: :class:`.main_equation.MainEquation`.
 
-RISING_MAX = 256
-"""Odd ``d`` up to ``2 RISING_MAX + 1``: Eq. (main)'s gamma ratio in Arb as a rising factorial."""
-
-ARB_GUARD = 20
-"""Extra digits for Arb, plus ``dps // 60``: its bound on 2F1 costs about 12 + dps/100 digits."""
-
-SERIES_D = 10**16
-"""From this d on the enclosure sums the 2F1 of Eq. (main) itself (:func:`hyp2f1_minus_one_arb`):
-Arb's 2F1 at ``c = (d + lam)/2`` this large is NaN (d >= 1e20) or very slow (43 s at 30 digits,
-d = 1e16), while the series gains ``log10(c)`` digits a term."""
-
-
-class Equation:
-    """The root function G(s) for one parameter point, in three arithmetics."""
-
-    def __init__(self, P: Params) -> None:
-        self.P = P
-        self.one_d = P.d == 1
-        self.series = not self.one_d and P.d >= SERIES_D
-        """From ``SERIES_D`` on the 2F1 is summed with a proved tail (mpmath's may not converge)."""
-        self.w = P.p * P.p  # 1 - z, exact
-        extra = fraction_digits(self.w) + 2
-        if not self.one_d:
-            extra += fraction_digits(P.d - 1) if P.d < 2 else 0
-            extra += _log10_ceil(P.d)
-        self.extra = extra
-        """Digits lost to representing z, d - 1 and to cancellation in 2F1 - 1."""
-        self._cache: dict[int, tuple] = {}
-
-    # -- mpmath ---------------------------------------------------------------
-    def _constants(self, prec: int) -> tuple:
-        """The s-independent mpf constants at binary precision ``prec``, cached."""
-        cached = self._cache.get(prec)
-        if cached is None:
-            P = self.P
-            p, q = to_mpf(P.p), to_mpf(P.q)
-            if self.one_d:
-                cached = (p, q)
-            else:
-                b = to_mpf((P.lam + 1) / 2)
-                c = to_mpf((P.d + P.lam) / 2)
-                cached = (
-                    q,
-                    to_mpf(P.lam + 1),
-                    to_mpf(P.lam + P.d),
-                    b,
-                    c,
-                    to_mpf(1 - self.w),  # z, rounded once from the exact value
-                )
-            self._cache[prec] = cached
-        return cached
-
-    def mp(self, s: mpmath.mpf, dps: int) -> mpmath.mpf:
-        """G(s) with about ``dps`` correct digits (absolute, since |G| <= 1).
-
-        From ``ARB_FROM`` digits on, Arb's 2F1 (faster than mpmath's there) with
-        its ball radius checked against ``10^-dps``; mpmath's otherwise, or when
-        the ball is too wide (``c - a - b`` near an integer).
-        """
-        if (dps >= ARB_FROM or self.series) and not self.one_d:
-            ball = self._ball(s, dps)
-            if ball is not None:
-                with mpmath.workdps(dps + self.extra):
-                    return _arb_to_mpf(ball.mid())
-        with mpmath.workdps(dps + self.extra):
-            s = mpmath.mpf(s)
-            if self.one_d:
-                p, q = self._constants(mpmath.mp.prec)
-                return q**s + p**s - 1  # Eq. (root) with mu = 1: alpha = q, beta = p
-            q, _lam1, _lamd, b, c, z = self._constants(mpmath.mp.prec)
-            R = self._gamma_ratio(s)
-            return q**s * R + mpmath.hyp2f1(-s / 2, b, c, z) - 1  # Eq. (main)
-
-    def _gamma_ratio(self, s: mpmath.mpf) -> mpmath.mpf:
-        """``Gamma((s+lam+1)/2) Gamma(c) / [Gamma((s+lam+d)/2) Gamma(b)]`` of Eq. (main).
-
-        Arb's gamma at the current mpmath precision plus guard bits, its ball
-        radius checked: mpmath's gamma rebuilds its Taylor coefficients for each
-        new precision (2 s for the first 1000-digit point with ``lam`` not an
-        integer), Arb's does not.  mpmath's ``gammaprod`` if the ball is too wide.
-        """
-        prec = mpmath.mp.prec
-        with arb_workdps(mpmath.mp.dps + ARB_GUARD):
-            ball = self._arb_gamma_ratio(to_arb(s))
-            if ball.is_finite() and ball.rad() <= abs(ball.mid()) * flint.arb(2) ** (-prec - 4):
-                return _arb_to_mpf(ball)
-        _q, lam1, lamd, b, c, _z = self._constants(prec)
-        gcb = mpmath.gammaprod([c], [b])
-        return mpmath.gammaprod([(s + lam1) / 2], [(s + lamd) / 2]) * gcb
-
-    def _ball(self, s: mpmath.mpf, dps: int) -> flint.arb | None:
-        """G(s) as an Arb ball of radius at most ``10^-dps``, or None if Arb is wider."""
-        with mpmath.workdps(dps + self.extra):
-            s = mpmath.mpf(s)  # rounded as the mpmath path rounds it
-        with arb_workdps(dps + self.extra + ARB_GUARD + dps // 60):
-            ball = self.arb(to_arb(s))
-            if ball.is_finite() and ball.rad() <= flint.arb(10) ** (-dps):
-                return ball
-        return None
-
-    # -- Arb ------------------------------------------------------------------
-    def arb(self, s: flint.arb) -> flint.arb:
-        """G(s) as an Arb ball at the current python-flint precision."""
-        P = self.P
-        p, q = to_arb(P.p), to_arb(P.q)
-        if self.one_d:
-            return (q.log() * s).exp() + (p.log() * s).exp() - 1
-        if self.series:
-            return _g_arb_series(P, self.w, s)
-        b = to_arb((P.lam + 1) / 2)
-        c = to_arb((P.d + P.lam) / 2)
-        z = to_arb(1 - self.w)
-        R = self._arb_gamma_ratio(s)
-        return (q.log() * s).exp() * R + z.hypgeom_2f1(-s / 2, b, c) - 1  # Eq. (main)
-
-    def _arb_gamma_ratio(self, s: flint.arb) -> flint.arb:
-        """``Gamma((s+lam+1)/2) Gamma(c) / [Gamma((s+lam+d)/2) Gamma(b)]`` as an Arb ball.
-
-        For odd ``d`` (``n = (d - 1)/2`` a whole number up to ``RISING_MAX``) the
-        ``s``-dependent part is ``1 / ((s+lam+1)/2)_n`` by ``Gamma(x + n) =
-        Gamma(x) (x)_n``: a rising factorial instead of two gammas at non-integer
-        arguments (those took about 1.6 ms of each 10 ms evaluation of G at 1000
-        digits).  Both forms are ball arithmetic: the enclosure stays rigorous.
-
-        Examples
-        --------
-        >>> from fractions import Fraction
-        >>> eq = Equation(Params(Fraction(3), Fraction(1, 2), Fraction(0)))
-        >>> x = flint.arb("1.25")  # closed form: Gamma(c)/Gamma(b) / ((s + lam + 1)/2)
-        >>> want = flint.arb("1.75").gamma() / flint.arb("0.75").gamma() / flint.arb("1.375")
-        >>> bool(abs(eq._arb_gamma_ratio(x) - want) < 1e-14)
-        True
-        """
-        P = self.P
-        b, c = to_arb((P.lam + 1) / 2), to_arb((P.d + P.lam) / 2)
-        x = (s + to_arb(P.lam) + 1) / 2
-        n = (P.d - 1) / 2
-        if n.denominator == 1 and 0 <= n <= RISING_MAX:
-            part = 1 / x.rising(int(n))  # Gamma(x) / Gamma(x + n), d odd
-        else:
-            part = x.gamma() * ((s + to_arb(P.lam) + to_arb(P.d)) / 2).rgamma()
-        return part * c.gamma() * b.rgamma()
-
-    # -- double precision, for the starting guess only ------------------------
-    def float_root(self) -> tuple[float, float] | None:
-        """Root of G and the slope G' there in double precision, or None.
-
-        Only a starting point (the solver measures how good the start really
-        was): the 2F1 by the connection formula at ``1 - z = p^2``
-        (:func:`~cascade_theory.float_start.hyp2f1_near_one`), and mpmath at 15
-        digits where that formula degenerates (``c - a - b`` near an integer).
-        """
-        P = self.P
-        if P.d > FLOAT_D:
-            return None
-        p, q, lam, d = float(P.p), float(P.q), float(P.lam), float(P.d)
-        if self.one_d:
-            return 1.0, math.log(q) * q + math.log(p) * p
-        b, c, w = (lam + 1) / 2, (d + lam) / 2, float(self.w)
-        lg = math.lgamma(c) - math.lgamma(b)
-
-        def G(s: float) -> float:
-            F = hyp2f1_near_one(-s / 2, b, c, w)  # 2F1 at z = 1 - w
-            if not math.isfinite(F):
-                return float(self.mp(mpmath.mpf(s), 15))
-            lr = math.lgamma((s + lam + 1) / 2) - math.lgamma((s + lam + d) / 2) + lg
-            return math.exp(s * math.log(q) + lr) + F - 1  # Eq. (main)
-
-        root = _float_bracket(G)
-        if root is None:
-            root = _float_bracket(lambda s: float(self.mp(mpmath.mpf(s), 15)))
-        if root is None:
-            return None
-        h = 1e-5
-        slope = (G(root + h) - G(root - h)) / (2 * h)
-        if not (math.isfinite(slope) and slope < 0):
-            slope = float(mpmath.diff(lambda s: self.mp(s, 20), root))
-        return root, slope
-
-    def residual(self, s: mpmath.mpf, dps: int) -> mpmath.mpf:
-        """A bound on ``|G(s)|`` for the solver's final verification.
-
-        From ``ARB_FROM`` digits on an Arb ball proves ``|G(s)| <= |mid| + rad``
-        (the enclosure is the second, independent check); below, or if the ball
-        is too wide, the mpmath value (the closed form needs no second check).
-        """
-        if (dps >= ARB_FROM or self.series) and not self.one_d:
-            ball = self._ball(s, dps)
-            if ball is not None:
-                with mpmath.workdps(dps + self.extra):
-                    return _arb_to_mpf(ball.abs_upper())
-        return self.mp(s, dps)
+Its one home is :mod:`cascade_theory.main_equation`; the name stays for the solver's
+callers (``Equation(Params(d, lam, r))``)."""
 
 
 class ModelEquation:
@@ -301,7 +128,7 @@ class ModelEquation:
         self.P = model
         self.one_d = False
         d = Fraction(model.d)
-        extra = 2 + _log10_ceil(d)
+        extra = 2 + log10_ceil(d)
         if 1 < d < 2:
             extra += fraction_digits(d - 1)
         self.extra = extra + model.extra_digits
@@ -321,33 +148,13 @@ class ModelEquation:
     def float_root(self) -> tuple[float, float] | None:
         """Root and slope from 15-digit quadrature (a starting point only), or None."""
         G = lambda s: float(self.mp(mpmath.mpf(s), 15))  # noqa: E731
-        root = _float_bracket(G)
-        if root is None:
+        try:
+            root = bracket_root(G, 1.0, 2.0)
+        except (ValueError, ArithmeticError, RuntimeError):
             return None
         h = 1e-5
         slope = (G(root + h) - G(root - h)) / (2 * h)
         return (root, slope) if math.isfinite(slope) and slope < 0 else None
-
-
-def _log10_ceil(x: Fraction) -> int:
-    """``ceil(log10(x))`` for ``x >= 1``, also beyond the float range (``d = 1e400``)."""
-    if x < FLOAT_D:
-        return math.ceil(math.log10(x))
-    return math.ceil(math.log10(x.numerator) - math.log10(x.denominator))  # exact ints
-
-
-def _arb_to_mpf(x: flint.arb) -> mpmath.mpf:
-    """The midpoint of an Arb ball as an mpf, rounded to the current mpmath precision."""
-    man, exp = x.mid().man_exp()
-    return mpmath.mpf((int(man), int(exp)))
-
-
-def _float_bracket(G) -> float | None:
-    """Root of a decreasing float function on [1, 2], or None if it fails."""
-    try:
-        return bracket_root(G, 1.0, 2.0)
-    except (ValueError, ArithmeticError, RuntimeError):
-        return None
 
 
 @functools.lru_cache(maxsize=4096)  # the look-ahead revisits states: pure, so cached
@@ -529,13 +336,17 @@ def _params(d: object, lam: object, r: object) -> Params:
     return d if isinstance(d, Params) else Params(d, lam, r)
 
 
-def _resolve(d: object, lam: object, r: object) -> tuple[CollisionModel, Params | None]:
-    """The collision model of the arguments and, for the paper's model, its Params.
+def _resolve(d: object, lam: object, r: object) -> tuple[CollisionModel, ClosedForm | None]:
+    """The collision model of the arguments and, if its root function is Eq. (main), its point.
 
     ``(d, lam, r)`` and ``Params`` mean the paper's model; a
     :class:`~cascade_theory.collision.CollisionModel` in place of ``d`` (with
-    ``lam`` and ``r`` left out) means that model.  ``Params`` is None for any
-    model other than the paper's: those take the general quadrature path.
+    ``lam`` and ``r`` left out) means that model.  The second value is the
+    model's :meth:`~cascade_theory.collision.CollisionModel.closed_form` (the
+    paper's ``Params``, or a :class:`~cascade_theory.main_equation.MainParams` for
+    soft potentials and power angle laws): those take the paper's path, the
+    solver and enclosure of Eq. (main); None means the general path (the model's
+    own root function, quadrature unless it has a faster one).
     """
     if isinstance(d, CollisionModel):
         for name, value in (("lam", lam), ("r", r)):
@@ -543,11 +354,14 @@ def _resolve(d: object, lam: object, r: object) -> tuple[CollisionModel, Params 
                 raise ParameterError(
                     name, value, "None when a collision model is given", "the model holds it"
                 )
-        if isinstance(d, PaperModel):
-            return d, d.params
-        return d, None
+        return d, d.closed_form()
     P = _params(d, lam, r)
     return PaperModel(P), P
+
+
+def _shift(model: CollisionModel) -> Fraction:
+    """``d + lam`` of the model: sigma = d + lam + s (the rate index, not an angle law's)."""
+    return Fraction(model.d) + Fraction(model.lam)
 
 
 def sigma(d: object, lam: object = None, r: object = None, *, digits: int = 30) -> mpmath.mpf:
@@ -634,8 +448,12 @@ def _sigma_array(d: object, lam: object, r: object, digits: int) -> np.ndarray:
     return out
 
 
-def _sigma_point(model: CollisionModel, P: Params | None, digits: int) -> mpmath.mpf:
-    """The exponent of one model: Eq. (main) for the paper's, quadrature otherwise."""
+def _sigma_point(model: CollisionModel, P: ClosedForm | None, digits: int) -> mpmath.mpf:
+    """The exponent of one model: Eq. (main) if that is its root function, else the general path.
+
+    ``sigma = d + lam + s`` with the model's own ``d + lam`` (a power angle law
+    solves Eq. (main) at its effective index but keeps its rate index).
+    """
     out = digits + 3
     if P is None:
         return _sigma_general(model, digits)
@@ -646,10 +464,10 @@ def _sigma_point(model: CollisionModel, P: Params | None, digits: int) -> mpmath
         if P.p + P.q != 1:  # pragma: no cover - Params guarantees it
             raise VerificationError("p + q != 1")
         with mpmath.workdps(out):
-            return to_mpf(2 + P.lam)
+            return to_mpf(_shift(model) + 1)
     s, _ = _solve(eq, digits)
     with mpmath.workdps(out + eq.extra):
-        value = to_mpf(P.d + P.lam) + s
+        value = to_mpf(_shift(model)) + s
     with mpmath.workdps(out):
         return +value
 
@@ -948,68 +766,25 @@ def sigma_enclosure(
     if P is None:
         return _model_enclosure(model, digits)
     eq = Equation(P)
+    shift = _shift(model)
     dps = digits + GUARD + eq.extra
     prec = int(3.33 * dps) + 10
     if eq.one_d:  # exact: G(1) = q + p - 1 = 0 (Eq. (sigma-1d))
-        exact_value = 2 + P.lam
+        exact_value = shift + 1
         lo, hi = _outward(exact_value, exact_value, prec)
         return Enclosure(lo, hi, digits, "exact: p + q = 1 (Eq. (sigma-1d))")
-    low, high = P.d + 1 + P.lam, P.d + 2 + P.lam
+    low, high = shift + 1, shift + 2
     if 10 * (high - low) <= 4 * low / Fraction(10) ** digits:  # huge d: the bounds suffice
         lo, hi = _outward(low, high, prec)
         return Enclosure(lo, hi, digits, "the bounds d + 1 + lam <= sigma <= d + 2 + lam (Sec. V)")
     dps += ARB_GUARD + dps // 60  # Arb's bound on 2F1 costs digits: else dps would double
-    if P.d >= SERIES_D:  # the candidate from the same series (sigma's 2F1 may not converge)
-        G = functools.partial(_g_arb_series, P, eq.w)
-        center = _illinois_root(G, (P.d + P.lam) / 2, P.d + P.lam, digits + 4, dps)
+    what = str(P)
+    if eq.series:  # the candidate from the same series (sigma's 2F1 may not converge)
+        center = _illinois_root(eq.arb, (P.d + P.lam) / 2, shift, digits + 4, dps)
         name = "Eq. (main), its 2F1 summed with a proved tail bound"
-        return _sign_change(G, center, P.d + P.lam, digits, dps, 6, str(P), name)
-    center = sigma(P, None, None, digits=digits + 4)
-    return _sign_change(eq.arb, center, P.d + P.lam, digits, dps, 6, str(P), "Eq. (main)")
-
-
-def hyp2f1_minus_one_arb(a: flint.arb, b: flint.arb, c: flint.arb, z: flint.arb) -> flint.arb:
-    """``2F1(a, b; c; z) - 1`` as an Arb ball: its series, with a proved bound on the tail.
-
-    For ``-2 <= a <= 0``, ``0 < b <= 1``, ``c >= 2`` and ``0 <= z < 1`` the ratio
-    of consecutive terms ``t_(k+1) / t_k = (a + k)(b + k) z / ((c + k)(k + 1))``
-    is at most ``z`` in size: ``|a b| z / c <= 2 z / c <= z`` at ``k = 0`` and,
-    for ``k >= 1``, ``|a + k| <= k`` (as ``-2k <= a <= 0``) and
-    ``b + k <= k + 1`` give at most ``k z / (c + k) <= z``.  (Eq. (main) has
-    ``a = -s/2`` with ``s`` in [1, 2] by Sec. V's bounds; the upper end of an
-    enclosure may pass 2 by its width.)  So the terms from ``t_K`` on sum to at most
-    ``|t_K| / (1 - z)``; the series stops when that is below ``2^-(prec + 10)``
-    and the bound is added to the ball.  At Eq. (main)'s ``c = (d + lam)/2``
-    the terms fall by about ``k / c`` each: a few terms for d >= 1e16.
-
-    Raises
-    ------
-    VerificationError
-        The arguments are not proved to satisfy the conditions above, or the
-        series needs more than 100000 terms.
-
-    Examples
-    --------
-    >>> from cascade_theory.precision import arb_workdps
-    >>> with arb_workdps(30):
-    ...     x = hyp2f1_minus_one_arb(flint.arb(-1), flint.arb(1), flint.arb(10), flint.arb(0.5))
-    ...     abs(x + flint.arb(1) / 20) < flint.arb(10) ** -28  # 2F1(-1, b; c; z) = 1 - b z / c
-    True
-    """
-    if not (a >= -2 and a <= 0 and b > 0 and b <= 1 and c >= 2 and z >= 0 and z < 1):
-        raise VerificationError(
-            f"hyp2f1_minus_one_arb: needs -2 <= a <= 0, 0 < b <= 1, c >= 2, 0 <= z < 1 "
-            f"(a = {a}, b = {b}, c = {c}, z = {z})"
-        )
-    eps = flint.arb(2) ** (-flint.ctx.prec - 10)
-    term, total = a * b * z / c, flint.arb(0)
-    for k in range(1, 100001):
-        bound = term.abs_upper() / (1 - z).lower()  # every later term <= z times the one before
-        if bound < eps:
-            return total + flint.arb(0, bound.abs_upper())
-        total += term
-        term = term * (a + k) * (b + k) * z / ((c + k) * (k + 1))
-    raise VerificationError("hyp2f1_minus_one_arb: the series needs more than 100000 terms")
+        return _sign_change(eq.arb, center, shift, digits, dps, 6, what, name)
+    center = sigma(model, digits=digits + 4)
+    return _sign_change(eq.arb, center, shift, digits, dps, 6, what, "Eq. (main)")
 
 
 def _illinois_root(G, c: Fraction, shift: Fraction, digits: int, dps: int) -> mpmath.mpf:
@@ -1048,15 +823,7 @@ def _illinois_root(G, c: Fraction, shift: Fraction, digits: int, dps: int) -> mp
                 break
         root = to_arb(shift) + m
     with mpmath.workdps(dps):
-        return _arb_to_mpf(root)
-
-
-def _g_arb_series(P: Params, w: Fraction, s: flint.arb) -> flint.arb:
-    """G(s) of Eq. (main) in Arb with its 2F1 - 1 summed (for d >= ``SERIES_D``)."""
-    q, lam, d = to_arb(P.q), to_arb(P.lam), to_arb(P.d)
-    b, c = to_arb((P.lam + 1) / 2), to_arb((P.d + P.lam) / 2)
-    R = ((s + lam + 1) / 2).gamma() * c.gamma() * ((s + lam + d) / 2).rgamma() * b.rgamma()
-    return (q.log() * s).exp() * R + hyp2f1_minus_one_arb(-s / 2, b, c, 1 - to_arb(w))  # Eq. (main)
+        return arb_to_mpf(root)
 
 
 def _sign_change(G_arb, center, shift, digits: int, dps: int, tries: int, what: str, name: str):
@@ -1157,11 +924,11 @@ def sigma_certified_digits(
     True
     """
     digits = check_digits(digits)
-    model, P = _resolve(d, lam, r)
+    model, _ = _resolve(d, lam, r)
     warn_inexact({"d": d, "lam": lam, "r": r}, digits)
     extra = 2
     while True:
-        enc = sigma_enclosure(model if P is None else P, digits=digits + extra)
+        enc = sigma_enclosure(model, digits=digits + extra)
         text = enc.rounded(digits)
         if text is not None:
             return text, enc

@@ -8,7 +8,7 @@ import flint
 import mpmath
 import pytest
 
-from cascade_theory import ParameterError, Params, sigma, sigma_enclosure
+from cascade_theory import ParameterError, Params, main_equation, sigma, sigma_enclosure
 from cascade_theory import exponent as ex
 from cascade_theory.exponent import root_function, root_function_quad
 from cascade_theory.precision import VerificationError
@@ -51,7 +51,7 @@ def test_shifted_root_fails_the_quadrature():
 
 def test_wide_arb_ball_falls_back_to_mpmath(monkeypatch):
     expected = mpmath.nstr(sigma(3, 1, 0, digits=400), 400)
-    monkeypatch.setattr(ex, "ARB_GUARD", -40)  # Arb's radius then exceeds 10^-dps
+    monkeypatch.setattr(main_equation, "ARB_GUARD", -40)  # Arb's radius then exceeds 10^-dps
     seen = []
     original = ex.Equation._ball
 

@@ -27,20 +27,14 @@ import flint
 import mpmath
 import numpy as np
 
+from ..main_equation import MainParams, closed_form_extra_digits, main_root_arb, main_root_mp
 from ..params import ParameterError, exact
 from ..precision import to_mpf
 from .averages import mean_mu_power
 from .impact import impact_average_mp
 from .model import CollisionModel
 from .rule import alpha, alpha_np, beta, beta_np
-from .soft import (
-    check_dimension,
-    check_restitution,
-    check_soft_lam,
-    closed_form_extra_digits,
-    main_root_arb,
-    main_root_mp,
-)
+from .soft import check_dimension, check_restitution, check_soft_lam
 
 __all__ = ["AngleModel", "FunctionAngleLaw", "PowerAngleLaw"]
 
@@ -139,6 +133,17 @@ class AngleModel(CollisionModel):
     def extra_digits(self) -> int:
         """Digits lost near ``z = 1``, ``d = 1`` and in large ``d``."""
         return closed_form_extra_digits(self.d, self.p)
+
+    def closed_form(self) -> MainParams | None:
+        """``(d, lam + 2k, r)`` for a power law (Eq. (main) at the effective index), else None.
+
+        Examples
+        --------
+        >>> AngleModel(3, 1, 0, PowerAngleLaw("-1/2")).closed_form().lam
+        Fraction(0, 1)
+        """
+        lam_eff = self.lam_eff
+        return None if lam_eff is None else MainParams(self.d, lam_eff, self.r)
 
     def root_function_mp(self, s, dps: int = 30) -> mpmath.mpf:
         """Eq. (main) at ``lam + 2k`` for a power law; quadrature for a function law."""

@@ -25,11 +25,15 @@ from __future__ import annotations
 import abc
 from collections.abc import Callable
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import mpmath
 import numpy as np
 
 from ..params import Params
+
+if TYPE_CHECKING:
+    from ..main_equation import MainParams
 
 __all__ = ["CollisionModel", "ParamsModel"]
 
@@ -118,6 +122,23 @@ class CollisionModel(abc.ABC):
         A restitution law concentrated at one ``r``, an angle law ``w = 1``, one
         species: each is the paper's model and must give its exponent to every
         digit (the conformance battery checks it).
+        """
+        return None
+
+    def closed_form(self) -> Params | MainParams | None:
+        """The point ``(d, lam', r)`` whose Eq. (main) is this model's root function, or None.
+
+        A model whose ``G(s)`` is Eq. (main) at some index ``lam' > -1`` (the
+        paper's, a soft potential, a power angle law at ``lam + 2k``) returns it:
+        the solver and the enclosure then take the paper's path
+        (:class:`~cascade_theory.main_equation.MainEquation`, huge ``d`` included),
+        with ``sigma = d + lam + s`` at the model's own ``lam``.
+
+        Examples
+        --------
+        >>> from cascade_theory.collision import PaperModel
+        >>> PaperModel(3, 1, 0).closed_form()
+        Params(d=Fraction(3, 1), lam=Fraction(1, 1), r=Fraction(0, 1))
         """
         return None
 

@@ -21,12 +21,15 @@ Boltzmann equation has no finite loss term, so ``lam <= -1`` is refused.
 
 :func:`main_root_mp` and :func:`main_root_arb` evaluate that closed form for
 any ``lam > -1`` (the angle laws of :mod:`.angles` use it with an effective
-index); :class:`SoftPotentialModel` is the collision model.
+index); they are the one implementation in :mod:`cascade_theory.main_equation`,
+re-exported here.  :class:`SoftPotentialModel` is the collision model: its
+:meth:`~SoftPotentialModel.closed_form` sends the solver and the enclosure down the
+paper's path (huge ``d`` included), so for ``0 <= lam <= 1`` it gives the paper's
+exponent to every digit.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from fractions import Fraction
 
@@ -34,8 +37,9 @@ import flint
 import mpmath
 import numpy as np
 
+from ..main_equation import MainParams, closed_form_extra_digits, main_root_arb, main_root_mp
 from ..params import ParameterError, check_digits, exact
-from ..precision import at_two_precisions, fraction_digits, to_arb, to_mpf
+from ..precision import at_two_precisions, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
 from .model import CollisionModel
@@ -107,60 +111,6 @@ def check_dimension(d: object) -> Fraction:
     return value
 
 
-def closed_form_extra_digits(d: Fraction, p: Fraction) -> int:
-    """Digits lost in the closed form: ``z = 1 - p^2`` near 1, ``d`` near 1, large ``d``.
-
-    The same allowance as the paper's solver (:class:`cascade_theory.exponent.Equation`).
-
-    Examples
-    --------
-    >>> closed_form_extra_digits(Fraction(3), Fraction(1, 2))
-    4
-    """
-    extra = fraction_digits(p * p) + 2 if p else 2
-    if d != 1:
-        extra += fraction_digits(d - 1) if d < 2 else 0
-        extra += math.ceil(math.log10(d))
-    return extra
-
-
-def main_root_mp(s, d: Fraction, lam: Fraction, p: Fraction) -> mpmath.mpf:
-    """``G(s)`` of Eq. (main) at the current mpmath precision, for any ``lam > -1``.
-
-    Examples
-    --------
-    >>> import mpmath
-    >>> from fractions import Fraction as F
-    >>> print(mpmath.nstr(main_root_mp(mpmath.mpf(2), F(1), F(0), F(1, 4)), 12))  # 1D: q^2+p^2-1
-    -0.375
-    """
-    q = 1 - p
-    if d == 1:
-        return to_mpf(q) ** s + to_mpf(p) ** s - 1  # Eq. (root) with mu = 1
-    b, c = to_mpf((lam + 1) / 2), to_mpf((d + lam) / 2)
-    R = mpmath.gammaprod([(s + to_mpf(lam + 1)) / 2, c], [(s + to_mpf(lam + d)) / 2, b])
-    return to_mpf(q) ** s * R + mpmath.hyp2f1(-s / 2, b, c, to_mpf(1 - p * p)) - 1  # Eq. (main)
-
-
-def main_root_arb(s: flint.arb, d: Fraction, lam: Fraction, p: Fraction) -> flint.arb:
-    """``G(s)`` of Eq. (main) as an Arb ball at the current python-flint precision.
-
-    Examples
-    --------
-    >>> from fractions import Fraction as F
-    >>> main_root_arb(flint.arb(1), F(1), F(0), F(1, 4)).contains(0)  # 1D: p + q - 1 = 0
-    True
-    """
-    q = 1 - p
-    if d == 1:
-        return (to_arb(q).log() * s).exp() + (to_arb(p).log() * s).exp() - 1
-    lam_a, d_a = to_arb(lam), to_arb(d)
-    b, c = to_arb((lam + 1) / 2), to_arb((d + lam) / 2)
-    R = ((s + lam_a + 1) / 2).gamma() * c.gamma() * ((s + lam_a + d_a) / 2).rgamma() * b.rgamma()
-    z = to_arb(1 - p * p)
-    return (to_arb(q).log() * s).exp() * R + z.hypgeom_2f1(-s / 2, b, c) - 1  # Eq. (main)
-
-
 class SoftPotentialModel(CollisionModel):
     """The paper's collision rule with a rate ``|g . n|^lam``, ``-1 < lam <= 1``.
 
@@ -196,6 +146,16 @@ class SoftPotentialModel(CollisionModel):
     def extra_digits(self) -> int:
         """Digits lost near ``z = 1``, ``d = 1`` and in large ``d``."""
         return closed_form_extra_digits(self.d, self.p)
+
+    def closed_form(self) -> MainParams:
+        """``(d, lam, r)``: the root function is Eq. (main) at the model's own ``lam``.
+
+        Examples
+        --------
+        >>> SoftPotentialModel(3, "-0.5", 0).closed_form().lam
+        Fraction(-1, 2)
+        """
+        return MainParams(self.d, self.lam, self.r)
 
     def root_function_mp(self, s, dps: int = 30) -> mpmath.mpf:
         """``G(s)`` by Eq. (main) with ``lam > -1`` (tested against the quadrature)."""

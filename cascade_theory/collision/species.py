@@ -74,6 +74,7 @@ import flint
 import mpmath
 import numpy as np
 
+from ..main_equation import arb_to_mpf
 from ..params import ParameterError, Params, exact
 from ..precision import VerificationError, arb_workdps, decimal_nearest, to_arb, to_mpf
 from .averages import mean_rate_weight
@@ -82,10 +83,10 @@ from .model import ParamsModel
 
 __all__ = [
     "MixtureCascade",
-    "SpeciesEnclosure",
     "SpeciesMixture",
     "binary_mixture_table",
     "mixture_cascade",
+    "perron_root_bounds_arb",
     "render_binary_table",
     "sigma_species_certified",
     "species_stretching_expressions",
@@ -498,7 +499,20 @@ class SpeciesMixture(ParamsModel):
         return to_arb(1 - cc * cc).hypgeom_2f1(-s / 2, b, c)  # Eq. (main)
 
     def perron_arb(self, s: flint.arb) -> flint.arb:
-        """The Perron root ``rho(T(s))`` as an Arb ball (closed form for ``K <= 2``)."""
+        """The Perron root ``rho(T(s))`` as an Arb ball (closed form for ``K <= 2``).
+
+        For ``K >= 3`` Arb's eigenvalues (``acb_mat.eig``), and where those cannot
+        be isolated (equal species give a repeated eigenvalue below the Perron
+        root, which is always simple) the Collatz-Wielandt bounds of
+        :func:`perron_root_bounds_arb`, proved for the positive ``T(s)``.
+
+        Examples
+        --------
+        >>> m = SpeciesMixture(2, 0, "0.1", [3, 3, 3], ["0.25", "0.25", "0.5"])
+        >>> rho = m.perron_arb(flint.arb("1.2"))  # repeated eigenvalues: Collatz-Wielandt
+        >>> bool(rho.rad() < 1e-12)
+        True
+        """
         T = self.transfer_matrix_arb(s)
         if self.K == 1:
             return T[0][0]
@@ -506,9 +520,67 @@ class SpeciesMixture(ParamsModel):
             t11, t22, t12, t21 = T[0][0], T[1][1], T[0][1], T[1][0]
             half_gap = (t11 - t22) / 2  # squared by a product: arb ** 2 of a ball at 0 is nan
             return (t11 + t22) / 2 + (half_gap * half_gap + t12 * t21).sqrt()
-        eig = flint.acb_mat(flint.arb_mat(T)).eig()
+        try:
+            eig = flint.acb_mat(flint.arb_mat(T)).eig()
+        except ValueError:  # "failed to isolate eigenvalues": repeated or clustered ones
+            return perron_root_bounds_arb(T)
         best = max(eig, key=lambda z: float(z.real.mid()))
         return best.real
+
+    def root_function_arb(self, s: flint.arb) -> flint.arb:
+        """``G(s) = rho(T(s)) - 1`` as an Arb ball: the certification path's root function.
+
+        Examples
+        --------
+        >>> m = SpeciesMixture(1, 0, 0, [1, 1], ["0.5", "0.5"])
+        >>> m.root_function_arb(flint.arb(1)).contains(0)  # 1D, equal masses: p + q - 1 = 0
+        True
+        """
+        return self.perron_arb(s) - 1
+
+
+def perron_root_bounds_arb(T: Sequence[Sequence[flint.arb]]) -> flint.arb:
+    """The Perron root of a positive square matrix as an Arb ball, by Collatz-Wielandt bounds.
+
+    For a nonnegative irreducible matrix ``A`` and any positive vector ``x``,
+    ``min_i (A x)_i / x_i <= rho(A) <= max_i (A x)_i / x_i``.  ``x`` is the
+    Perron vector computed by mpmath from the midpoints at the current
+    python-flint precision (any positive ``x`` gives valid bounds; an accurate one
+    gives tight bounds), and the quotients are evaluated in Arb on the balls of
+    ``A``: the ball returned is proved to contain ``rho(A)``.  Nothing assumes the
+    other eigenvalues are distinct.
+
+    Raises
+    ------
+    VerificationError
+        A matrix entry is not proved positive (irreducibility is then not
+        established), or the computed vector is not positive.
+
+    Examples
+    --------
+    >>> A = [[flint.arb(2), flint.arb(1)], [flint.arb(1), flint.arb(2)]]  # rho = 3
+    >>> perron_root_bounds_arb(A).contains(3)
+    True
+    """
+    K = len(T)
+    if not all(T[k][j] > 0 for k in range(K) for j in range(K)):
+        raise VerificationError("perron_root_bounds_arb: the matrix is not proved positive")
+    with mpmath.workprec(flint.ctx.prec + 10):
+        A = mpmath.matrix([[arb_to_mpf(T[k][j]) for j in range(K)] for k in range(K)])
+        E, ER = mpmath.eig(A)
+        i = max(range(K), key=lambda n: mpmath.re(E[n]))
+        x = [mpmath.re(ER[n, i]) for n in range(K)]
+        scale = mpmath.fsum(x)
+        x = [v / scale for v in x]
+    if not all(v > 0 for v in x):
+        raise VerificationError("perron_root_bounds_arb: the Perron vector is not positive")
+    xs = [to_arb(v) for v in x]  # exact balls: any positive vector gives valid bounds
+    ratios = [sum((T[k][j] * xs[j] for j in range(K)), flint.arb(0)) / xs[k] for k in range(K)]
+    low, high = ratios[0].lower(), ratios[0].upper()  # exact points: comparisons decide
+    for q in ratios[1:]:
+        low = q.lower() if q.lower() < low else low
+        high = q.upper() if q.upper() > high else high
+    return low.union(high)
 
 
 def _sample_mu(rng: np.random.Generator, n: int, d: float, lam: float) -> np.ndarray:
@@ -517,55 +589,17 @@ def _sample_mu(rng: np.random.Generator, n: int, d: float, lam: float) -> np.nda
 
 
 # -- certified exponent ----------------------------------------------------------
-@dataclass(frozen=True)
-class SpeciesEnclosure:
-    """An interval ``[lower, upper]`` proved to contain sigma of a :class:`SpeciesMixture`.
-
-    Arb ball arithmetic proved ``rho(T(lower - d - lam)) > 1 > rho(T(upper - d - lam))``;
-    the root is unique in ``[1, 2]`` (module docstring), so sigma lies between.
-    """
-
-    lower: mpmath.mpf
-    upper: mpmath.mpf
-    digits: int
-    method: str
-
-    def rounded(self, digits: int) -> str | None:
-        """The ``digits``-digit decimal both endpoints round to (half to even), or None."""
-        low = decimal_nearest(self.lower, digits)
-        return low if low == decimal_nearest(self.upper, digits) else None
-
-
-def _enclose(model: SpeciesMixture, digits: int) -> SpeciesEnclosure:
-    """Arb sign change of ``rho(T(s)) - 1`` around the verified mpmath root."""
-    from ..exponent import sigma  # lazy: the solver imports the collision package
-
-    center = sigma(model, digits=digits + 4)
-    shift = model.d + model.lam
-    with mpmath.workdps(digits + 8):
-        half = center * mpmath.mpf(10) ** (-digits) * mpmath.mpf("0.45")
-        lower, upper = center - half, center + half
-    dps = digits + 10 + model.extra
-    for _ in range(5):
-        with arb_workdps(dps):
-            g_lo = model.perron_arb(to_arb(lower) - to_arb(shift)) - 1
-            g_hi = model.perron_arb(to_arb(upper) - to_arb(shift)) - 1
-            if g_lo > 0 and g_hi < 0:
-                method = f"Arb sign change of rho(T(s)) - 1 at {flint.ctx.prec} bits"
-                return SpeciesEnclosure(lower, upper, digits, method)
-            if g_lo < 0 or g_hi > 0:
-                raise VerificationError(f"sigma_species_certified: no sign change for {model!r}")
-        dps *= 2
-    raise VerificationError(f"sigma_species_certified: signs undecided for {model!r}")
-
-
-def sigma_species_certified(
-    model: SpeciesMixture, digits: int = 20
-) -> tuple[str, SpeciesEnclosure]:
+def sigma_species_certified(model: SpeciesMixture, digits: int = 20) -> tuple[str, object]:
     """The exponent sigma of a mixture correctly rounded to ``digits`` digits, Arb-proved.
 
-    Ziv's strategy as in :func:`~cascade_theory.sigma_certified_digits`:
-    enclosures at ``digits + 2``, then more, until both ends round alike.
+    The common certification path: :func:`~cascade_theory.sigma_certified_digits`
+    on the mixture (its Arb root function ``rho(T(s)) - 1``,
+    :meth:`SpeciesMixture.root_function_arb`), Ziv's strategy included.
+
+    Returns
+    -------
+    (str, Enclosure)
+        The decimal and the :class:`~cascade_theory.Enclosure` that proves it.
 
     Examples
     --------
@@ -573,15 +607,18 @@ def sigma_species_certified(
     >>> text  # one species: the 2D Maxwell value of Eq. (main), 3.19520 in Sec. V
     '3.19520213301578'
     """
-    extra = 2
-    while True:
-        enc = _enclose(model, digits + extra)
-        text = enc.rounded(digits)
-        if text is not None:
-            return text, enc
-        if extra >= 200:
-            raise VerificationError(f"sigma_species_certified: {enc} straddles a boundary")
-        extra = 10 if extra == 2 else 2 * extra
+    from ..exponent import sigma_certified_digits  # lazy: the solver imports the collision package
+
+    return sigma_certified_digits(model, digits=digits)
+
+
+def __getattr__(name: str) -> object:
+    """``SpeciesEnclosure``: the common :class:`~cascade_theory.Enclosure` (kept as a name)."""
+    if name == "SpeciesEnclosure":
+        from ..exponent import Enclosure  # lazy, as above
+
+        return Enclosure
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 # -- multi-species cascade Monte Carlo ------------------------------------------
