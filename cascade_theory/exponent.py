@@ -372,9 +372,12 @@ def sigma(d: object, lam: object = None, r: object = None, *, digits: int = 30) 
     d : number or CollisionModel
         Spatial dimension, real ``d >= 1``.  Or a collision model
         (:mod:`cascade_theory.collision`), with ``lam`` and ``r`` left out:
-        the paper's model (:class:`~cascade_theory.collision.PaperModel`)
-        takes the closed form of Eq. (main), any other model the general path,
-        the same solver on its quadrature of Eq. (root).
+        a model whose root function is Eq. (main)
+        (:meth:`~cascade_theory.collision.CollisionModel.closed_form`: the
+        paper's :class:`~cascade_theory.collision.PaperModel`, soft potentials,
+        power angle laws) takes the paper's path, huge ``d`` included; any
+        other model the general path, the same solver on its own root function
+        (quadrature of Eq. (root) unless it has a faster one).
     lam : number
         Homogeneity index, ``0 <= lam <= 1``.
     r : number
@@ -496,7 +499,7 @@ def root_function(
     ``G = <(alpha^s + beta^s - 1) mu^(lam/2)> / <mu^(lam/2)>``, evaluated in
     closed form with 2F1 and Gamma functions, to ``digits`` correct digits
     (absolute; ``|G| <= 1``), verified at a second precision.  With a collision
-    model other than the paper's in place of ``d``, its quadrature of Eq. (root)
+    model without the closed form in place of ``d``, its quadrature of Eq. (root)
     (:func:`root_function_quad`).
 
     Examples
@@ -745,15 +748,22 @@ def sigma_enclosure(
     ``digits + GUARD`` plus the digits lost near ``z = 1`` and ``d = 1`` and
     is doubled (up to five times) while a sign is undecided.
 
-    ``d`` may be a collision model: one with an Arb root function
+    ``d`` may be a collision model.  One whose root function is Eq. (main)
+    (:meth:`~cascade_theory.collision.CollisionModel.closed_form`: soft
+    potentials, power angle laws) takes exactly the paper's proof, huge ``d``
+    included; any other with an Arb root function
     (:meth:`~cascade_theory.collision.CollisionModel.root_function_arb`: every
-    law of r, power angle laws, soft potentials, species mixtures) is
-    certified; the others (a user's angle function) raise
-    :class:`NotImplementedError` (their root function is a quadrature, and no
-    Arb bound of the quadrature error is implemented).
+    law of r, species mixtures through their Perron root ``rho(T(s)) - 1``)
+    the same sign-change proof on that function; the others (a user's angle
+    function) raise :class:`NotImplementedError` (their root function is a
+    quadrature, and no Arb bound of the quadrature error is implemented).
 
     Examples
     --------
+    >>> from cascade_theory.collision.species import SpeciesMixture
+    >>> mix = SpeciesMixture(3, 1, "0.5", [1, 10], ["0.5", "0.5"])
+    >>> sigma_enclosure(mix, digits=15).contains(sigma(mix, digits=20))
+    True
     >>> enc = sigma_enclosure(2, 1, 0, digits=20)
     >>> enc.contains(sigma(2, 1, 0, digits=25))
     True
@@ -865,10 +875,11 @@ def _outward(low: Fraction, high: Fraction, prec: int) -> tuple[mpmath.mpf, mpma
 def _model_enclosure(model: CollisionModel, digits: int) -> Enclosure:
     """Arb sign change of the model's root function around the solver's value.
 
-    The path of :func:`sigma_enclosure` for collision models other than the
-    paper's: any model with an Arb root function
+    The path of :func:`sigma_enclosure` for collision models without the
+    closed form of Eq. (main): any model with an Arb root function
     (:meth:`~cascade_theory.collision.CollisionModel.root_function_arb`: a
-    closed form, or an integral proved by ``flint.acb.integral``) is certified;
+    closed form, an integral proved by ``flint.acb.integral``, a species
+    mixture's Perron root) is certified by the same sign change;
     the others raise :class:`NotImplementedError` (their root function is a
     quadrature, and no Arb bound of the quadrature error is implemented).
     """
@@ -882,9 +893,8 @@ def _model_enclosure(model: CollisionModel, digits: int) -> Enclosure:
     eq = ModelEquation(model)
     dps = digits + GUARD + eq.extra
     center = sigma(model, digits=digits + 4)
-    shift = Fraction(model.d) + Fraction(model.lam)
     return _sign_change(
-        model.root_function_arb, center, shift, digits, dps, 4, repr(model), model.name
+        model.root_function_arb, center, _shift(model), digits, dps, 5, repr(model), model.name
     )
 
 
@@ -913,7 +923,7 @@ def sigma_certified_digits(
         No agreement after 2000 extra digits (sigma would have to lie within
         ``10^-(digits + 2000)`` of a rounding boundary).
     NotImplementedError
-        For collision models other than the paper's (see :func:`sigma_enclosure`).
+        For collision models without an Arb root function (see :func:`sigma_enclosure`).
 
     Examples
     --------

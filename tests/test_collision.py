@@ -224,6 +224,9 @@ model_ss = st.fractions(min_value=Fraction(1, 2), max_value=Fraction(5, 2), max_
 @given(model_dims, model_lams, model_rs, model_ss)
 @example(Fraction(3), Fraction(1), Fraction(0), Fraction(2))
 @example(Fraction(2), Fraction(0), Fraction(1, 2), Fraction(1))
+# (d - 1 + s)/2 = 1 exactly: Arb's 2F1 is NaN at every precision (its connection formula's
+# pole), so Eq. (main) in Arb takes the proved power series in z (main_equation.hyp2f1_arb)
+@example(Fraction(23, 10), Fraction(0), Fraction(1, 20), Fraction(7, 10))
 def test_model_quadrature_against_eq_main(d, lam, r, s):
     # PaperModel's quadrature of Eq. (root) vs the closed form Eq. (main): mpmath and Arb.
     P = Params(d, lam, r)

@@ -106,7 +106,8 @@ class CollisionModel(abc.ABC):
         """Whether the model has an Arb root function, so that its exponent can be certified.
 
         Decided without evaluating anything: a model certifies when it overrides
-        :meth:`root_function_arb` (or says otherwise by overriding this property).
+        :meth:`root_function_arb` or its root function is Eq. (main)
+        (:meth:`closed_form`), or says otherwise by overriding this property.
 
         Examples
         --------
@@ -114,7 +115,8 @@ class CollisionModel(abc.ABC):
         >>> PaperModel(3, 1, 0).certifiable
         True
         """
-        return type(self).root_function_arb is not CollisionModel.root_function_arb
+        overrides = type(self).root_function_arb is not CollisionModel.root_function_arb
+        return overrides or self.closed_form() is not None  # Eq. (main): the paper's proof
 
     def paper_reduction(self) -> CollisionModel | None:
         """The paper's model this one equals exactly (degenerate parameters), or None.
@@ -136,9 +138,11 @@ class CollisionModel(abc.ABC):
 
         Examples
         --------
-        >>> from cascade_theory.collision import PaperModel
+        >>> from cascade_theory.collision import PaperModel, SoftPotentialModel
         >>> PaperModel(3, 1, 0).closed_form()
         Params(d=Fraction(3, 1), lam=Fraction(1, 1), r=Fraction(0, 1))
+        >>> SoftPotentialModel(3, "-0.5", 0).closed_form().lam
+        Fraction(-1, 2)
         """
         return None
 
@@ -223,3 +227,11 @@ class ParamsModel(CollisionModel):
     def r(self) -> Fraction:
         """Restitution coefficient (exact)."""
         return self.params.r
+
+    def closed_form(self) -> Params | None:
+        """``params``: a model on one point of the paper is the paper's (Eq. (main)).
+
+        A subclass whose root function is something else (a species mixture's
+        Perron root) returns None.
+        """
+        return self.params

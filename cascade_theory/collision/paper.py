@@ -58,10 +58,6 @@ class PaperModel(ParamsModel):
     def __repr__(self) -> str:
         return f"PaperModel(d={self.d}, lam={self.lam}, r={self.r})"
 
-    def closed_form(self) -> Params:
-        """Its own parameters: the root function is Eq. (main)."""
-        return self.params
-
     def __eq__(self, other: object) -> bool:
         return isinstance(other, PaperModel) and self.params == other.params
 

@@ -69,6 +69,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import flint
 import mpmath
@@ -80,6 +81,9 @@ from ..precision import VerificationError, arb_workdps, decimal_nearest, to_arb,
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
 from .model import ParamsModel
+
+if TYPE_CHECKING:
+    from ..exponent import Enclosure
 
 __all__ = [
     "MixtureCascade",
@@ -527,6 +531,14 @@ class SpeciesMixture(ParamsModel):
         best = max(eig, key=lambda z: float(z.real.mid()))
         return best.real
 
+    def closed_form(self) -> None:
+        """None: the root function is the Perron root ``rho(T(s)) - 1``, not Eq. (main) itself.
+
+        (Equal masses reduce it to Eq. (main), module docstring; the Perron path is
+        kept for them too, and must agree with the paper's to every digit.)
+        """
+        return None
+
     def root_function_arb(self, s: flint.arb) -> flint.arb:
         """``G(s) = rho(T(s)) - 1`` as an Arb ball: the certification path's root function.
 
@@ -589,7 +601,7 @@ def _sample_mu(rng: np.random.Generator, n: int, d: float, lam: float) -> np.nda
 
 
 # -- certified exponent ----------------------------------------------------------
-def sigma_species_certified(model: SpeciesMixture, digits: int = 20) -> tuple[str, object]:
+def sigma_species_certified(model: SpeciesMixture, digits: int = 20) -> tuple[str, Enclosure]:
     """The exponent sigma of a mixture correctly rounded to ``digits`` digits, Arb-proved.
 
     The common certification path: :func:`~cascade_theory.sigma_certified_digits`
