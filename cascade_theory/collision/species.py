@@ -75,7 +75,7 @@ import flint
 import mpmath
 import numpy as np
 
-from ..main_equation import arb_to_mpf
+from ..main_equation import arb_to_mpf, hyp2f1_arb
 from ..params import ParameterError, Params, exact
 from ..precision import VerificationError, arb_workdps, decimal_nearest, to_arb, to_mpf
 from .averages import mean_rate_weight
@@ -500,7 +500,7 @@ class SpeciesMixture(ParamsModel):
         if cc == 0:  # Gauss's sum
             top = c.gamma() * (c - b + s / 2).gamma()
             return top * (c + s / 2).rgamma() * (c - b).rgamma()
-        return to_arb(1 - cc * cc).hypgeom_2f1(-s / 2, b, c)  # Eq. (main)
+        return hyp2f1_arb(-s / 2, b, c, to_arb(1 - cc * cc))  # Eq. (main)'s 2F1, at 1 - c^2
 
     def perron_arb(self, s: flint.arb) -> flint.arb:
         """The Perron root ``rho(T(s))`` as an Arb ball (closed form for ``K <= 2``).
