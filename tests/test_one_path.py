@@ -6,6 +6,9 @@
 * Eq. (main) in Arb survives the degenerate ``c - a - b`` integer (hyp2f1 series fallback).
 """
 
+import json
+import subprocess
+import sys
 from fractions import Fraction
 
 import flint
@@ -258,3 +261,31 @@ def test_hyp2f1_arb_at_the_degenerate_point_where_arb_is_nan():
 def test_hyp2f1_series_refuses_z_at_one():
     with arb_workdps(30), pytest.raises(VerificationError, match="z < 1"):
         hyp2f1_series_arb(flint.arb(-1), flint.arb(1), flint.arb(2), flint.arb(1))
+
+
+# -- the same through the CLI (a subprocess) ---------------------------------------
+def run_cli(*args: str) -> dict:
+    out = subprocess.run(
+        [sys.executable, "-m", "cascade_theory", "sigma", *args, "--json"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
+def test_cli_soft_potential_at_huge_d_certified():
+    row = run_cli("--d", "1e17", "--lam=-0.5", "--r", "0.5", "--digits", "20", "--certified")
+    with mpmath.workdps(40):  # the enclosure contains the Python API's value
+        value = ct.sigma(SoftPotentialModel("1e17", "-0.5", "0.5"), digits=30)
+        assert mpmath.mpf(row["lower"]) <= value <= mpmath.mpf(row["upper"])
+
+
+def test_cli_three_equal_species_certified():
+    args = ("--masses", "3,3,3", "--fractions", "0.25,0.25,0.5", "--certified")
+    row = run_cli("--d", "2", "--lam", "0", "--r", "0.1", "--digits", "20", *args)
+    with mpmath.workdps(40):  # equal masses: the paper's exponent (see above)
+        value = ct.sigma(2, 0, "0.1", digits=30)
+        assert mpmath.mpf(row["lower"]) <= value <= mpmath.mpf(row["upper"])
+    assert row["sigma"] == mpmath.nstr(value, 20, strip_zeros=False)
