@@ -166,9 +166,9 @@ class MainEquation:
 
     Examples
     --------
-    >>> eq = MainEquation(MainParams(3, 1, 0))  # 3D hard spheres, elastic-free r = 0
+    >>> eq = MainEquation(MainParams(3, 1, 0))  # 3D hard spheres, r = 0: q = 1/2, z = 3/4
     >>> import mpmath
-    >>> print(mpmath.nstr(eq.mp(mpmath.mpf(2), 20), 15))  # s = 2: (q^2 - 1 + 2F1) = -1/4
+    >>> print(mpmath.nstr(eq.mp(mpmath.mpf(2), 20), 15))  # s = 2: q^2 R(2) - b z / c = 1/8 - 3/8
     -0.25
     """
 

@@ -28,6 +28,7 @@ from cascade_theory.collision.species import (
 from cascade_theory.main_equation import (
     MainParams,
     hyp2f1_arb,
+    hyp2f1_minus_one_arb,
     hyp2f1_series_arb,
     main_root_arb,
     main_root_mp,
@@ -116,6 +117,21 @@ def test_power_angle_law_shifts_the_root_not_the_rate_index(d, lam, k, r):
         want = paper + fr(Fraction(lam) - lam_eff)
     assert mpmath.nstr(ct.sigma(model, digits=30), 30) == mpmath.nstr(want, 30)
     assert ct.sigma_enclosure(model, digits=25).contains(ct.sigma(model, digits=35))
+
+
+def test_power_angle_law_above_lam_one_at_huge_d_solves_eq_main():
+    # lam' = lam + 2k = 3 > 1: Eq. (main) with b = 2, its 2F1 - 1 summed with the general
+    # tail bound (hyp2f1_series_arb); the root checked on the written-out form
+    d = Fraction(10**17)
+    model = AngleModel(d, 1, "0.5", PowerAngleLaw(1))
+    value = ct.sigma(model, digits=30)
+    with mpmath.workdps(90):
+        s = value - fr(d + 1)
+        h = mpmath.mpf(10) ** -20
+        g0 = g_direct(s, d, Fraction(3), Fraction(1, 4))
+        slope = (g_direct(s + h, d, Fraction(3), Fraction(1, 4)) - g0) / h
+        assert slope < 0 and abs(g0 / slope) < mpmath.mpf(10) ** -27 * value
+    assert ct.sigma_enclosure(model, digits=25).contains(value)
 
 
 def test_main_root_functions_are_the_one_implementation():
@@ -241,6 +257,16 @@ def test_hyp2f1_series_against_mpmath(a, b, c, z):
         assert ball.rad() < flint.arb(10) ** -55
         with mpmath.workdps(80):  # independent: mpmath's hyp2f1
             ref = mpmath.hyp2f1(*(mpmath.mpf(x) for x in (a, b, c, z))) - 1
+        assert ball.overlaps(flint.arb(mpmath.nstr(ref, 75), flint.arb(10) ** -70))
+
+
+def test_hyp2f1_minus_one_with_b_above_one_against_mpmath():
+    with arb_workdps(60):
+        a, b, c, z = (flint.arb(x) for x in ("-0.8", 2, 50, "0.6"))
+        ball = hyp2f1_minus_one_arb(a, b, c, z)
+        with mpmath.workdps(80):  # independent: mpmath's hyp2f1
+            ref = mpmath.hyp2f1(fr("-0.8"), 2, 50, fr("0.6")) - 1
+        assert ball.rad() < flint.arb(10) ** -55
         assert ball.overlaps(flint.arb(mpmath.nstr(ref, 75), flint.arb(10) ** -70))
 
 
