@@ -24,12 +24,12 @@ import flint
 import mpmath
 import numpy as np
 
+from ..main_equation import main_root_arb
 from ..params import ParameterError, exact
 from ..precision import to_arb
 from .model import CollisionModel
 from .paper import PaperModel
 from .rule import alpha_np, beta_np
-from .soft import main_root_arb
 
 __all__ = ["RestitutionMixture"]
 
