@@ -29,6 +29,10 @@ Numerics
   on purpose by ``log10(1/p^2)`` and ``log10(1/(d-1))`` digits (mpmath's
   hyp2f1 otherwise silently returns the elastic value when ``z`` rounds
   to 1).  Large ``d`` cancels about ``log10(d)`` digits in ``2F1 - 1``.
+* Eq. (main) itself (mpmath, Arb, the double-precision start) has one home,
+  :mod:`cascade_theory.main_equation`; :class:`Equation` is its class.  Every
+  model whose root function it is (:meth:`~cascade_theory.collision.CollisionModel.closed_form`)
+  takes this solver and this proof.
 * :func:`sigma_enclosure` proves, in Arb ball arithmetic, that ``G`` changes
   sign between two explicit binary numbers; Arb loses accuracy when
   ``c - a - b = (d - 1 + s)/2`` is close to an integer (``r -> 1`` with odd

@@ -134,6 +134,20 @@ class AngleModel(CollisionModel):
         """Digits lost near ``z = 1``, ``d = 1`` and in large ``d``."""
         return closed_form_extra_digits(self.d, self.p)
 
+    @property
+    def certifiable(self) -> bool:
+        """A power law certifies (Eq. (main) in Arb); a user function does not (a quadrature).
+
+        Examples
+        --------
+        >>> AngleModel(3, 1, 0, PowerAngleLaw(1)).certifiable
+        True
+        >>> w = FunctionAngleLaw(lambda mu: 1 + mu, lambda mu: 1 + mu, 2)
+        >>> AngleModel(3, 1, 0, w).certifiable
+        False
+        """
+        return self.lam_eff is not None
+
     def closed_form(self) -> MainParams | None:
         """``(d, lam + 2k, r)`` for a power law (Eq. (main) at the effective index), else None.
 
