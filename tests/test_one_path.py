@@ -214,6 +214,16 @@ def test_three_equal_species_give_the_papers_exponent():
     )
 
 
+def test_nearly_equal_species_cluster_and_stay_at_the_papers_exponent():
+    # masses 3, 3 + 1e-40, 3: the eigenvalues F cluster within ~1e-40 (Arb cannot isolate
+    # them at working precision); sigma moves by O(1e-40), so 30 digits are the paper's
+    heavy = "3." + "0" * 39 + "1"
+    model = SpeciesMixture(2, 0, "0.1", [3, heavy, 3], ["0.25", "0.25", "0.5"])
+    assert mpmath.nstr(ct.sigma(model, digits=30), 30) == mpmath.nstr(
+        ct.sigma(2, 0, "0.1", digits=30), 30
+    )
+
+
 def test_collatz_wielandt_bounds_with_a_repeated_eigenvalue():
     # [[2,1,1],[1,2,1],[1,1,2]] = I + J: eigenvalues 4, 1, 1 (closed form)
     with arb_workdps(50):
