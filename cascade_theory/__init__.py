@@ -30,7 +30,7 @@ from .collision import (
     register_law,
     restitution_model,
 )
-from .collision.species import SpeciesMixture, sigma_species_certified
+from .collision.species import SpeciesMixture
 from .cutoff import a_n, dphi, g, h, one_minus_phi, phi
 from .exponent import (
     Enclosure,
@@ -41,6 +41,7 @@ from .exponent import (
     sigma_certified_digits,
     sigma_enclosure,
     sigma_quasi_elastic,
+    sigma_species_certified,
 )
 from .params import InexactInputWarning, ParameterError, Params
 from .precision import VerificationError

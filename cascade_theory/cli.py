@@ -972,7 +972,7 @@ def _table_budget(
 def _binary_table(args: argparse.Namespace) -> int:
     """``table --binary-mixtures``: the committed certified table of binary mixtures."""
     from .atomic import write_atomic
-    from .collision.species import binary_mixture_table, render_binary_table
+    from .mixture_table import binary_mixture_table, render_binary_table
 
     given = [f"--{n}" for n in ("d", "lam", "r", "angle", "masses", "fractions", "radii")]
     given = [n for n in given if getattr(args, n[2:]) is not None]

@@ -12,8 +12,8 @@ from itertools import pairwise
 import mpmath
 import pytest
 
-from cascade_theory import sigma
-from cascade_theory.collision.species import SpeciesMixture, sigma_species_certified
+from cascade_theory import sigma, sigma_species_certified
+from cascade_theory.collision.species import SpeciesMixture
 
 CASES = [(3, 1, (1, 10), ("0.5", "0.5")), (2, 0, (1, 4), ("0.1", "0.9"))]
 

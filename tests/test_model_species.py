@@ -13,15 +13,13 @@ import sympy
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from cascade_theory import ParameterError, root_function, sigma
+from cascade_theory import ParameterError, root_function, sigma, sigma_species_certified
 from cascade_theory.collision import angular_weight
 from cascade_theory.collision.species import (
     SpeciesMixture,
-    binary_mixture_table,
-    render_binary_table,
-    sigma_species_certified,
     species_stretching_expressions,
 )
+from cascade_theory.mixture_table import binary_mixture_table, render_binary_table
 from cascade_theory.precision import arb_workdps
 from cascade_theory.sim.cascade import mixture_cascade
 

@@ -27,20 +27,14 @@ import flint
 import mpmath
 import numpy as np
 
+from ..main_equation import MainParams, closed_form_extra_digits, main_root_arb, main_root_mp
 from ..params import ParameterError, exact
 from ..precision import to_mpf
 from .averages import mean_mu_power
 from .impact import impact_average_mp
 from .model import CollisionModel
 from .rule import alpha, alpha_np, beta, beta_np
-from .soft import (
-    check_dimension,
-    check_restitution,
-    check_soft_lam,
-    closed_form_extra_digits,
-    main_root_arb,
-    main_root_mp,
-)
+from .soft import check_dimension, check_restitution, check_soft_lam
 
 __all__ = ["AngleModel", "FunctionAngleLaw", "PowerAngleLaw"]
 
@@ -141,6 +135,31 @@ class AngleModel(CollisionModel):
         """Digits lost near ``z = 1``, ``d = 1`` and in large ``d``."""
         return closed_form_extra_digits(self.d, self.p)
 
+    @property
+    def certifiable(self) -> bool:
+        """A power law certifies (Eq. (main) in Arb); a user function does not (a quadrature).
+
+        Examples
+        --------
+        >>> AngleModel(3, 1, 0, PowerAngleLaw(1)).certifiable
+        True
+        >>> w = FunctionAngleLaw(lambda mu: 1 + mu, lambda mu: 1 + mu, 2)
+        >>> AngleModel(3, 1, 0, w).certifiable
+        False
+        """
+        return self.lam_eff is not None
+
+    def closed_form(self) -> MainParams | None:
+        """``(d, lam + 2k, r)`` for a power law (Eq. (main) at the effective index), else None.
+
+        Examples
+        --------
+        >>> AngleModel(3, 1, 0, PowerAngleLaw("-1/2")).closed_form().lam
+        Fraction(0, 1)
+        """
+        lam_eff = self.lam_eff
+        return None if lam_eff is None else MainParams(self.d, lam_eff, self.r)
+
     def root_function_mp(self, s, dps: int = 30) -> mpmath.mpf:
         """Eq. (main) at ``lam + 2k`` for a power law; quadrature for a function law."""
         if self.lam_eff is None:
@@ -153,11 +172,6 @@ class AngleModel(CollisionModel):
         if self.lam_eff is None:
             raise NotImplementedError("no Arb root function for a user angle law")
         return main_root_arb(s, self.d, self.lam_eff, self.p)
-
-    @property
-    def certifiable(self) -> bool:  # type: ignore[override]
-        """A power law has Eq. (main) at ``lam + 2k`` in Arb; a user function has none."""
-        return self.lam_eff is not None
 
     def options(self) -> dict[str, str]:
         """``d``, ``lam``, ``r`` and ``angle=power:K`` (a user function has no text)."""

@@ -25,11 +25,15 @@ from __future__ import annotations
 import abc
 from collections.abc import Callable
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import mpmath
 import numpy as np
 
 from ..params import Params
+
+if TYPE_CHECKING:
+    from ..main_equation import MainParams
 
 __all__ = ["CollisionModel", "ParamsModel", "gas_runs", "gas_view", "is_model"]
 
@@ -110,7 +114,8 @@ class CollisionModel(abc.ABC):
         """Whether the model has an Arb root function, so that its exponent can be certified.
 
         Decided without evaluating anything: a model certifies when it overrides
-        :meth:`root_function_arb` (or says otherwise by overriding this property).
+        :meth:`root_function_arb` or its root function is Eq. (main)
+        (:meth:`closed_form`), or says otherwise by overriding this property.
 
         Examples
         --------
@@ -118,7 +123,8 @@ class CollisionModel(abc.ABC):
         >>> PaperModel(3, 1, 0).certifiable
         True
         """
-        return type(self).root_function_arb is not CollisionModel.root_function_arb
+        overrides = type(self).root_function_arb is not CollisionModel.root_function_arb
+        return overrides or self.closed_form() is not None  # Eq. (main): the paper's proof
 
     def paper_reduction(self) -> CollisionModel | None:
         """The paper's model this one equals exactly (degenerate parameters), or None.
@@ -126,6 +132,25 @@ class CollisionModel(abc.ABC):
         A restitution law concentrated at one ``r``, an angle law ``w = 1``, one
         species: each is the paper's model and must give its exponent to every
         digit (the conformance battery checks it).
+        """
+        return None
+
+    def closed_form(self) -> Params | MainParams | None:
+        """The point ``(d, lam', r)`` whose Eq. (main) is this model's root function, or None.
+
+        A model whose ``G(s)`` is Eq. (main) at some index ``lam' > -1`` (the
+        paper's, a soft potential, a power angle law at ``lam + 2k``) returns it:
+        the solver and the enclosure then take the paper's path
+        (:class:`~cascade_theory.main_equation.MainEquation`, huge ``d`` included),
+        with ``sigma = d + lam + s`` at the model's own ``lam``.
+
+        Examples
+        --------
+        >>> from cascade_theory.collision import PaperModel, SoftPotentialModel
+        >>> PaperModel(3, 1, 0).closed_form()
+        Params(d=Fraction(3, 1), lam=Fraction(1, 1), r=Fraction(0, 1))
+        >>> SoftPotentialModel(3, "-0.5", 0).closed_form().lam
+        Fraction(-1, 2)
         """
         return None
 
@@ -257,6 +282,14 @@ class ParamsModel(CollisionModel):
     def r(self) -> Fraction:
         """Restitution coefficient (exact)."""
         return self.params.r
+
+    def closed_form(self) -> Params | None:
+        """``params``: a model on one point of the paper is the paper's (Eq. (main)).
+
+        A subclass whose root function is something else (a species mixture's
+        Perron root) returns None.
+        """
+        return self.params
 
 
 def gas_runs(d: Fraction, lam: Fraction) -> bool:

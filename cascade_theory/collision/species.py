@@ -67,25 +67,26 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
 import flint
 import mpmath
 import numpy as np
 
+from ..main_equation import arb_to_mpf, hyp2f1_arb
 from ..params import ParameterError, Params, exact
-from ..precision import VerificationError, arb_workdps, decimal_nearest, to_arb, to_mpf
+from ..precision import VerificationError, arb_workdps, to_arb, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
 from .model import CollisionModel, ParamsModel, gas_runs, gas_view
 
+if TYPE_CHECKING:
+    pass
+
 __all__ = [
-    "SpeciesEnclosure",
     "SpeciesMixture",
-    "binary_mixture_table",
-    "render_binary_table",
-    "sigma_species_certified",
+    "perron_root_bounds_arb",
     "species_stretching_expressions",
 ]
 
@@ -543,10 +544,23 @@ class SpeciesMixture(ParamsModel):
         if cc == 0:  # Gauss's sum
             top = c.gamma() * (c - b + s / 2).gamma()
             return top * (c + s / 2).rgamma() * (c - b).rgamma()
-        return to_arb(1 - cc * cc).hypgeom_2f1(-s / 2, b, c)  # Eq. (main)
+        return hyp2f1_arb(-s / 2, b, c, to_arb(1 - cc * cc))  # Eq. (main)'s 2F1, at 1 - c^2
 
     def perron_arb(self, s: flint.arb) -> flint.arb:
-        """The Perron root ``rho(T(s))`` as an Arb ball (closed form for ``K <= 2``)."""
+        """The Perron root ``rho(T(s))`` as an Arb ball (closed form for ``K <= 2``).
+
+        For ``K >= 3`` Arb's eigenvalues (``acb_mat.eig``), and where those cannot
+        be isolated (equal species give a repeated eigenvalue below the Perron
+        root, which is always simple) the Collatz-Wielandt bounds of
+        :func:`perron_root_bounds_arb`, proved for the positive ``T(s)``.
+
+        Examples
+        --------
+        >>> m = SpeciesMixture(2, 0, "0.1", [3, 3, 3], ["0.25", "0.25", "0.5"])
+        >>> rho = m.perron_arb(flint.arb("1.2"))  # repeated eigenvalues: Collatz-Wielandt
+        >>> bool(rho.rad() < 1e-12)
+        True
+        """
         T = self.transfer_matrix_arb(s)
         if self.K == 1:
             return T[0][0]
@@ -554,82 +568,80 @@ class SpeciesMixture(ParamsModel):
             t11, t22, t12, t21 = T[0][0], T[1][1], T[0][1], T[1][0]
             half_gap = (t11 - t22) / 2  # squared by a product: arb ** 2 of a ball at 0 is nan
             return (t11 + t22) / 2 + (half_gap * half_gap + t12 * t21).sqrt()
-        eig = flint.acb_mat(flint.arb_mat(T)).eig()
+        try:
+            eig = flint.acb_mat(flint.arb_mat(T)).eig()
+        except ValueError:  # "failed to isolate eigenvalues": repeated or clustered ones
+            return perron_root_bounds_arb(T)
         best = max(eig, key=lambda z: float(z.real.mid()))
         return best.real
+
+    def closed_form(self) -> None:
+        """None: the root function is the Perron root ``rho(T(s)) - 1``, not Eq. (main) itself.
+
+        (Equal masses reduce it to Eq. (main), module docstring; the Perron path is
+        kept for them too, and must agree with the paper's to every digit.)
+        """
+        return None
+
+    def root_function_arb(self, s: flint.arb) -> flint.arb:
+        """``G(s) = rho(T(s)) - 1`` as an Arb ball: the certification path's root function.
+
+        Examples
+        --------
+        >>> m = SpeciesMixture(1, 0, 0, [1, 1], ["0.5", "0.5"])
+        >>> m.root_function_arb(flint.arb(1)).contains(0)  # 1D, equal masses: p + q - 1 = 0
+        True
+        """
+        return self.perron_arb(s) - 1
+
+
+def perron_root_bounds_arb(T: Sequence[Sequence[flint.arb]]) -> flint.arb:
+    """The Perron root of a positive square matrix as an Arb ball, by Collatz-Wielandt bounds.
+
+    For a nonnegative irreducible matrix ``A`` and any positive vector ``x``,
+    ``min_i (A x)_i / x_i <= rho(A) <= max_i (A x)_i / x_i``.  ``x`` is the
+    Perron vector computed by mpmath from the midpoints at the current
+    python-flint precision (any positive ``x`` gives valid bounds; an accurate one
+    gives tight bounds), and the quotients are evaluated in Arb on the balls of
+    ``A``: the ball returned is proved to contain ``rho(A)``.  Nothing assumes the
+    other eigenvalues are distinct.
+
+    Raises
+    ------
+    VerificationError
+        A matrix entry is not proved positive (irreducibility is then not
+        established), or the computed vector is not positive.
+
+    Examples
+    --------
+    >>> A = [[flint.arb(2), flint.arb(1)], [flint.arb(1), flint.arb(2)]]  # rho = 3
+    >>> perron_root_bounds_arb(A).contains(3)
+    True
+    """
+    K = len(T)
+    if not all(T[k][j] > 0 for k in range(K) for j in range(K)):
+        raise VerificationError("perron_root_bounds_arb: the matrix is not proved positive")
+    with mpmath.workprec(flint.ctx.prec + 10):
+        A = mpmath.matrix([[arb_to_mpf(T[k][j]) for j in range(K)] for k in range(K)])
+        E, ER = mpmath.eig(A)
+        i = max(range(K), key=lambda n: mpmath.re(E[n]))
+        x = [mpmath.re(ER[n, i]) for n in range(K)]
+        scale = mpmath.fsum(x)
+        x = [v / scale for v in x]
+    if not all(v > 0 for v in x):
+        raise VerificationError("perron_root_bounds_arb: the Perron vector is not positive")
+    xs = [to_arb(v) for v in x]  # exact balls: any positive vector gives valid bounds
+    ratios = [sum((T[k][j] * xs[j] for j in range(K)), flint.arb(0)) / xs[k] for k in range(K)]
+    low, high = ratios[0].lower(), ratios[0].upper()  # exact points: comparisons decide
+    for q in ratios[1:]:
+        low = q.lower() if q.lower() < low else low
+        high = q.upper() if q.upper() > high else high
+    return low.union(high)
 
 
 def _sample_mu(rng: np.random.Generator, n: int, d: float, lam: float) -> np.ndarray:
     """Impacts of events: Eq. (g) weighted by ``mu^(lam/2)``, a Beta((lam+1)/2, (d-1)/2) law."""
     return np.ones(n) if d == 1 else rng.beta((lam + 1) / 2, (d - 1) / 2, n)
-
-
-# -- certified exponent ----------------------------------------------------------
-@dataclass(frozen=True)
-class SpeciesEnclosure:
-    """An interval ``[lower, upper]`` proved to contain sigma of a :class:`SpeciesMixture`.
-
-    Arb ball arithmetic proved ``rho(T(lower - d - lam)) > 1 > rho(T(upper - d - lam))``;
-    the root is unique in ``[1, 2]`` (module docstring), so sigma lies between.
-    """
-
-    lower: mpmath.mpf
-    upper: mpmath.mpf
-    digits: int
-    method: str
-
-    def rounded(self, digits: int) -> str | None:
-        """The ``digits``-digit decimal both endpoints round to (half to even), or None."""
-        low = decimal_nearest(self.lower, digits)
-        return low if low == decimal_nearest(self.upper, digits) else None
-
-
-def _enclose(model: SpeciesMixture, digits: int) -> SpeciesEnclosure:
-    """Arb sign change of ``rho(T(s)) - 1`` around the verified mpmath root."""
-    from ..exponent import sigma  # lazy: the solver imports the collision package
-
-    center = sigma(model, digits=digits + 4)
-    shift = model.d + model.lam
-    with mpmath.workdps(digits + 8):
-        half = center * mpmath.mpf(10) ** (-digits) * mpmath.mpf("0.45")
-        lower, upper = center - half, center + half
-    dps = digits + 10 + model.extra
-    for _ in range(5):
-        with arb_workdps(dps):
-            g_lo = model.perron_arb(to_arb(lower) - to_arb(shift)) - 1
-            g_hi = model.perron_arb(to_arb(upper) - to_arb(shift)) - 1
-            if g_lo > 0 and g_hi < 0:
-                method = f"Arb sign change of rho(T(s)) - 1 at {flint.ctx.prec} bits"
-                return SpeciesEnclosure(lower, upper, digits, method)
-            if g_lo < 0 or g_hi > 0:
-                raise VerificationError(f"sigma_species_certified: no sign change for {model!r}")
-        dps *= 2
-    raise VerificationError(f"sigma_species_certified: signs undecided for {model!r}")
-
-
-def sigma_species_certified(
-    model: SpeciesMixture, digits: int = 20
-) -> tuple[str, SpeciesEnclosure]:
-    """The exponent sigma of a mixture correctly rounded to ``digits`` digits, Arb-proved.
-
-    Ziv's strategy as in :func:`~cascade_theory.sigma_certified_digits`:
-    enclosures at ``digits + 2``, then more, until both ends round alike.
-
-    Examples
-    --------
-    >>> text, enc = sigma_species_certified(SpeciesMixture(2, 0, 0, [1], [1]), digits=15)
-    >>> text  # one species: the 2D Maxwell value of Eq. (main), 3.19520 in Sec. V
-    '3.19520213301578'
-    """
-    extra = 2
-    while True:
-        enc = _enclose(model, digits + extra)
-        text = enc.rounded(digits)
-        if text is not None:
-            return text, enc
-        if extra >= 200:
-            raise VerificationError(f"sigma_species_certified: {enc} straddles a boundary")
-        extra = 10 if extra == 2 else 2 * extra
 
 
 # -- the multi-species cascade's tables (the engine: sim.cascade.mixture_cascade) ---------
@@ -646,100 +658,3 @@ def _cascade_tables(model: SpeciesMixture, s0: float) -> tuple[np.ndarray, ...]:
     vals, vecs = np.linalg.eig(np.array(T.tolist(), dtype=float))
     h = np.abs(vecs[:, int(np.argmax(vals.real))].real)  # T(s0) h = rho h, h > 0
     return cum, a, c, rate, h / h.max()
-
-
-# -- the binary-mixture table ----------------------------------------------------
-@dataclass(frozen=True)
-class BinaryRow:
-    """One cell: ``(d, lam, r)``, mass ratio ``m2/m1``, fraction ``x1`` of species 1, sigma."""
-
-    d: Fraction
-    lam: Fraction
-    r: Fraction
-    mass_ratio: Fraction
-    x1: Fraction
-    sigma: str
-    lower: str
-    upper: str
-
-
-def binary_mixture_table(
-    ds: Sequence[object] = (2, 3),
-    lams: Sequence[object] = (0, 1),
-    rs: Sequence[object] = (0, "0.5"),
-    mass_ratios: Sequence[object] = (1, 2, 5, 10, 100),
-    x1s: Sequence[object] = ("0.1", "0.5", "0.9"),
-    digits: int = 20,
-) -> list[BinaryRow]:
-    """Certified sigma of binary mixtures (equal radii) over ``(d, lam, r, m2/m1, x1)``.
-
-    Each value is correctly rounded to ``digits`` digits, proved by
-    :func:`sigma_species_certified`.  Species 1 has mass 1 and fraction ``x1``.
-
-    Examples
-    --------
-    >>> rows = binary_mixture_table([3], [1], ["0.5"], [10], ["0.5"], digits=12)
-    >>> rows[0].sigma
-    '5.42807472263'
-    """
-    rows = []
-    for d in ds:
-        for lam in lams:
-            for r in rs:
-                for ratio in mass_ratios:
-                    for x1 in x1s:
-                        x = exact(x1, "x1")
-                        model = SpeciesMixture(d, lam, r, [1, ratio], [x, 1 - x])
-                        text, enc = sigma_species_certified(model, digits)
-                        n = digits + 4
-                        lo, hi = (decimal_nearest(e, n) for e in (enc.lower, enc.upper))
-                        P = model.params
-                        rows.append(BinaryRow(P.d, P.lam, P.r, exact(ratio, "m"), x, text, lo, hi))
-    return rows
-
-
-def _dec(x: Fraction) -> str:
-    """An exact number as the shortest decimal (the grid values are short decimals)."""
-    if x.denominator == 1:
-        return str(x.numerator)
-    text = format(float(x), ".15g")
-    return text if Fraction(text) == x else str(x)
-
-
-def render_binary_table(rows: Sequence[BinaryRow], fmt: str, digits: int) -> str:
-    """Render the rows of :func:`binary_mixture_table` as ``md``, ``csv`` or ``tex``.
-
-    Examples
-    --------
-    >>> rows = binary_mixture_table([3], [1], ["0.5"], [10], ["0.5"], digits=12)
-    >>> print(render_binary_table(rows, "csv", 12).splitlines()[-1])
-    3,1,0.5,10,0.5,5.42807472263,5.428074722632870,5.428074722632919
-    """
-    what = (
-        f"sigma of binary mixtures (species 1: mass 1, fraction x1; species 2: mass m2/m1; "
-        f"equal radii), digits proved by an Arb enclosure of the root of rho(T(s)) = 1, "
-        f"{digits} significant digits"
-    )
-    cells = [
-        [_dec(r.d), _dec(r.lam), _dec(r.r), _dec(r.mass_ratio), _dec(r.x1), r.sigma] for r in rows
-    ]
-    if fmt == "csv":
-        lines = [f"# {what}", "d,lam,r,m2/m1,x1,sigma,lower,upper"]
-        lines += [",".join([*c, r.lower, r.upper]) for c, r in zip(cells, rows, strict=True)]
-    elif fmt == "md":
-        lines = [f"<!-- {what} -->", "", f"**Tail exponent of binary mixtures, certified, "
-                 f"{digits} significant digits.**", "",
-                 "| d | lam | r | m2/m1 | x1 | sigma |",
-                 "|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
-        lines += ["| " + " | ".join(c) + " |" for c in cells]
-    elif fmt == "tex":
-        lines = [f"% {what}", r"\begin{table}", r"\centering",
-                 r"\caption{Tail exponent $\sigma$ of binary mixtures, certified.}",
-                 r"\label{tab:sigma-binary-mixtures}", r"\begin{tabular}{rrrrrl}", r"\toprule",
-                 r"$d$ & $\lambda$ & $r$ & $m_2/m_1$ & $x_1$ & $\sigma$ \\",
-                 r"\midrule"]  # fmt: skip
-        lines += [" & ".join(c) + r" \\" for c in cells]
-        lines += [r"\bottomrule", r"\end{tabular}", r"\end{table}"]
-    else:
-        raise ParameterError("fmt", fmt, "one of 'md', 'csv', 'tex'")
-    return "\n".join(lines) + "\n"
