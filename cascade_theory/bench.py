@@ -28,6 +28,8 @@ from .params import ParameterError, Params, check_digits
 from .precision import to_mpf
 
 __all__ = [
+    "MODEL_DIGITS",
+    "PHI_D_POINT",
     "TOPICS",
     "BenchReport",
     "CostCheck",
@@ -52,6 +54,7 @@ __all__ = [
     "render_markdown",
     "run_bench",
     "sweep_cells",
+    "worst_cost_check",
     "write_report",
 ]
 
@@ -725,6 +728,49 @@ def _cost_cases(quick: bool) -> list[tuple[str, str, dict, Callable[[], object]]
     return cases
 
 
+MODEL_DIGITS = 30
+"""Digits of bench cost's row per model family (and its enclosure, if certifiable)."""
+PHI_D_POINT = (3, "1/2", "1/2")
+"""``(d, lam, r)`` of bench cost's ``cutoff_d`` row (one cold solve)."""
+
+
+def _model_cases(quick: bool) -> list[tuple[str, str, dict, Callable[[], object]]]:
+    """One row per collision-model family (its calibration model), and ``phi`` in d > 1.
+
+    Quick: only the families predicted under 0.1 s on the calibration machine.
+    """
+    from .cost import CALIBRATION_MODELS, calibration_model, model_runs, phi_d_run, predict_seconds
+
+    cases = []
+    for path in CALIBRATION_MODELS:
+        count = 2 if path in ("mixture", "species") else 1
+        model = calibration_model(path, count)
+        params = {"digits": MODEL_DIGITS, "model": model}
+        if quick and predict_seconds("sigma", factor=1.0, **params) > 0.1:
+            continue
+        where = f"{path}: {model.name}, size {model.cost_hint().size}"
+        for kind, run in model_runs(path, count, MODEL_DIGITS).items():
+            cases.append((kind, where, params, run))
+    if not quick:
+        d, lam, r = PHI_D_POINT
+        where = f"cutoff_d: d = {d}, lam = {lam}, r = {r}"
+        cases.append(("phi_d", where, {"d": d}, phi_d_run(d, lam, r)))
+    return cases
+
+
+def worst_cost_check(rows: Sequence[CostCheck]) -> CostCheck:
+    """The row whose ratio predicted/measured is farthest from 1 (either way).
+
+    Examples
+    --------
+    >>> rows = [CostCheck("sigma", "", 1.0, 2.0, 0.5, True)]
+    >>> rows.append(CostCheck("phi", "", 3.0, 1.0, 3.0, False))
+    >>> worst_cost_check(rows).kind
+    'phi'
+    """
+    return max(rows, key=lambda r: abs(math.log(r.ratio)))
+
+
 def _table_cases() -> list[tuple[str, str, dict, Callable[[], object]]]:
     from .sweep import grid_points, sweep_sigma
 
@@ -745,7 +791,10 @@ def bench_cost(*, quick: bool = False) -> list[CostCheck]:
 
     Kinds: sigma and the enclosure (bench_sigma's digits), phi(1), 1 - phi(2^-10) and
     a_n (bench_phi's), 1 - phi(2^-k) (bench_phi's k), the asymptotic methods, the
-    48-point table (bench_sweep's, in process) and the quick cascade scene.
+    48-point table (bench_sweep's, in process), the quick cascade scene, and one
+    point per collision-model family (sigma and, if certifiable, the enclosure at
+    :data:`MODEL_DIGITS`; ``cost.calibration_model``) and one cold solve of
+    ``cutoff_d`` (``phi_d``, :data:`PHI_D_POINT`).
 
     Examples
     --------
@@ -761,7 +810,8 @@ def bench_cost(*, quick: bool = False) -> list[CostCheck]:
     rows = []
     scene = load_scene("cascade-3d-hard-spheres-quick")
     sim_case = ("simulate", scene.name, {"scene": scene}, partial(simulate, scene))
-    for kind, where, params, run in [*_cost_cases(quick), *_table_cases(), sim_case]:
+    cases = [*_cost_cases(quick), *_table_cases(), sim_case, *_model_cases(quick)]
+    for kind, where, params, run in cases:
         # the machine factor just before the run, as a command measures it before its work
         predicted = predict_seconds(kind, factor=reference_time() / calibrated, **params)
         seconds = measure(run, 5)  # as calibrate measures: warm, 5 rounds unless slow
@@ -1001,13 +1051,12 @@ def _md_sim(rep: BenchReport) -> list[str]:
 
 
 def _md_cost(rep: BenchReport) -> list[str]:
-    import math
 
     rows = rep.of(CostCheck)
     if not rows:
         return []
     inside = sum(r.within_factor_2 for r in rows)
-    worst = max(rows, key=lambda r: abs(math.log(r.ratio)))
+    worst = worst_cost_check(rows)
     lines = [
         "## The cost model: predicted against measured",
         "",

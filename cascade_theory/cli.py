@@ -321,6 +321,41 @@ def _sigma_budget(args: argparse.Namespace, points: int, digits: int) -> float:
     return predicted / points
 
 
+def _model_seconds(models: list, certified: bool, *, sigma: bool = True):
+    """Each model's predicted seconds at a number of digits, from its ``cost_hint()``."""
+    from .cost import predict_seconds
+
+    def predict(digits: int) -> list[float]:
+        out = []
+        for model in models:
+            seconds = predict_seconds("sigma", digits=digits, model=model) if sigma else 0.0
+            if certified:
+                seconds += predict_seconds("enclosure", digits=digits, model=model)
+            out.append(seconds)
+        return out
+
+    return predict
+
+
+def _models_budget(
+    args: argparse.Namespace, models: list, digits: int, what: str, *, sigma: bool = True
+) -> list[float]:
+    """Refuse collision models predicted over ``--max-seconds``; each model's prediction."""
+    from .cost import format_seconds
+
+    per_model = _model_seconds([m for _, m in models], args.certified, sigma=sigma)
+    limit = _max_seconds(args)
+    predicted = per_model(digits)
+    cheaper = [_fewer_digits(lambda d: sum(per_model(d)), digits, limit)]
+    if args.certified and limit is not None:
+        plain = sum(_model_seconds([m for _, m in models], False)(digits))
+        if plain <= limit:
+            cheaper.append(f"without --certified (~{format_seconds(plain)})")
+    where = f"{models[0][1].name} at {digits} digits ({len(models)} points)"
+    _budget(args, sum(predicted), f"{what} of {where}", cheaper)
+    return predicted
+
+
 def _args_model(p: argparse.ArgumentParser) -> None:
     """The collision-model options shared by ``sigma`` and ``table``."""
     p.add_argument(
@@ -338,11 +373,12 @@ def _args_model(p: argparse.ArgumentParser) -> None:
 def _cmd_sigma(args: argparse.Namespace) -> int:
     digits = _digits(args.digits)
     models = _models(args)
-    if models is not None:
-        # the paper's law: a model's time is similar
-        args.predicted_seconds = _sigma_budget(args, len(models), digits)
-        for shown, model in models:
-            _sigma_model_point(shown, model, digits, args, single=len(models) == 1)
+    if models is not None:  # each model's own law (CollisionModel.cost_hint)
+        predicted = _models_budget(args, models, digits, "sigma")
+        for (shown, model), seconds in zip(models, predicted, strict=True):
+            args.predicted_seconds = seconds
+            with _predicted_bar(seconds, "sigma"):
+                _sigma_model_point(shown, model, digits, args, single=len(models) == 1)
         return 0
     axes = [_axis(t, n) for t, n in ((args.d, "d"), (args.lam, "lam"), (args.r, "r"))]
     points = [(d, lam, r) for d in axes[0] for lam in axes[1] for r in axes[2]]
@@ -637,13 +673,11 @@ def _cmd_phi(args: argparse.Namespace) -> int:
         parse_x(x)
     for lam in lams:
         check_lam(lam)
-    if not exact_1d:  # double precision, milliseconds: nothing to refuse
-        _max_seconds(args)
+    if not exact_1d:  # double precision: one solve of cutoff_d per lam, seconds each
         if _method(args) == "asymptotic":
             raise ParameterError("method", "asymptotic", "exact or auto for d > 1 or r > 0")
-        for x in xs:
-            for lam in lams:
-                _phi_d_point(x, lam, P, digits, args.json)
+        for x, lam, predicted in _phi_d_budget(args, xs, lams, P, digits):
+            _phi_d_point(x, lam, P, digits, args.json, predicted)
         return 0
     points = [(x, lam) for x in xs for lam in lams]
     choices = [_phi_choice(x, lam, digits, args) for x, lam in points]
@@ -670,20 +704,52 @@ def _exact_r(text: str):
     return parse_exact(text, "r")
 
 
-def _phi_d_point(x_text: str, lam: str, P, digits: int, as_json: bool) -> None:
+def _phi_d_budget(args: argparse.Namespace, xs: list, lams: list, P, digits: int) -> list:
+    """Refuse ``phi`` in d > 1 over ``--max-seconds``: ``(x, lam, predicted)`` of each point.
+
+    ``cutoff_d`` solves once per ``lam`` (cached): a point's prediction is one
+    solve for the first ``x`` of its ``lam``, nothing for the others.
+    """
+    from .cost import format_seconds, predict_seconds
+    from .cutoff import check_lam
+
+    one = predict_seconds("phi_d", d=P.d)
+    seen: set = set()
+    points = []
+    for x in xs:  # the order of the output
+        for lam in lams:
+            new = check_lam(lam) not in seen
+            seen.add(check_lam(lam))
+            points.append((x, lam, one if new else 0.0))
+    limit = _max_seconds(args)
+    cheaper = []
+    if len(seen) > 1 and limit is not None and one <= limit:
+        cheaper.append(f"one --lam at a time (~{format_seconds(one)} each)")
+    where = f"d = {P.d}, r = {P.r}, {len(seen)} solve{'s' if len(seen) > 1 else ''} of cutoff_d"
+    _budget(args, one * len(seen), f"phi ({where})", cheaper)
+    return points
+
+
+def _phi_d_point(x_text: str, lam: str, P, digits: int, as_json: bool, predicted: float) -> None:
+    import time
+
     from .cutoff import parse_x
     from .cutoff_d import one_minus_phi_d, phi_d
 
     x = parse_x(x_text)
-    value = phi_d(x, lam, P.d, P.r, digits=digits)
+    start = time.perf_counter()
+    with _predicted_bar(predicted, "phi (cutoff_d)"):
+        value = phi_d(x, lam, P.d, P.r, digits=digits)
     phi_text = mpmath.nstr(value, digits, strip_zeros=False)
     try:
         omp_text = mpmath.nstr(one_minus_phi_d(x, lam, P.d, P.r, digits=digits), digits)
     except ParameterError:  # below the solution's x_min: 1 - phi only as a power law
         omp_text = None
+    seconds = time.perf_counter() - start
     if as_json:
         out = {"x": x_text, "lam": lam, "d": str(P.d), "r": str(P.r), "digits": digits}
         out.update({"phi": phi_text, "one_minus_phi": omp_text, "method": "cutoff_d"})
+        out |= {"predicted_seconds": predicted, "seconds": seconds}
         print(strict_json(out))
         return
     print(f"phi(x={x_text}, lam={lam}, d={P.d}, r={P.r}) = {phi_text}")
@@ -1051,7 +1117,8 @@ def _model_table(args: argparse.Namespace, digits: int) -> int:
     from .tables import Table, render
 
     models = _models(args)  # every point validated before any work
-    _table_budget(args, len(models), digits, 1)
+    # certified rows compute the enclosure only (its own sigma included)
+    _models_budget(args, models, digits, "a table", sigma=not args.certified)
     out = _out_path(args.out, "out")
     rows, bounds = [], []
     for (d, lam, r), model in models:
@@ -1708,6 +1775,16 @@ def _print_bench(rep) -> None:
             for r in rep.of(CostCheck)
         ],
     )  # fmt: skip
+    checks = rep.of(CostCheck)
+    if checks:
+        from .bench import worst_cost_check
+
+        w = worst_cost_check(checks)
+        inside = sum(r.within_factor_2 for r in checks)
+        console.print(
+            f"cost model: {inside} of {len(checks)} rows within a factor of 2; worst "
+            f"predicted/measured {w.ratio:.2f} ({w.kind}, {w.where}, {w.digits or '-'} digits)"
+        )
 
 
 _SIGMA_HEADER = (

@@ -75,6 +75,7 @@ KINDS = (
     "enclosure",
     "phi",
     "one_minus_phi",
+    "phi_d",
     "a_n",
     "one_minus_phi_asymptotic",
     "a_n_asymptotic",
@@ -177,7 +178,9 @@ NEGLIGIBLE_SHARE = 1e-6
 _K_BOUNDS = (0.5, 3.0)
 
 
-def fit_term_law(rows: list[tuple[int, int, float]]) -> TermLaw:
+def fit_term_law(
+    rows: list[tuple[int, int, float]], fixed: dict[str, float] | None = None
+) -> TermLaw:
     """Fit :class:`TermLaw` to ``(terms, dps, seconds)``: least squares in log seconds.
 
     The parameters are positive (fitted as logarithms, ``0.5 <= k <= 3``), so
@@ -189,7 +192,8 @@ def fit_term_law(rows: list[tuple[int, int, float]]) -> TermLaw:
     a bound is fixed there.  Such a parameter lies on a direction the data do
     not determine (its value would be whatever the last rounding of the linear
     algebra leaves, and it differs between BLAS kernels); the law's predictions
-    do not depend on it.
+    do not depend on it.  ``fixed`` holds parameters set before the fit (a
+    model family's law has no ``e``, and no ``c1`` when its size never varies).
 
     Examples
     --------
@@ -229,15 +233,20 @@ def fit_term_law(rows: list[tuple[int, int, float]]) -> TermLaw:
         out = least_squares(residual, start, bounds=bounds, xtol=1e-12, ftol=1e-12, max_nfev=20000)
         return law(out.x)
 
-    first = fit({})
+    given = dict(fixed or {})
+    first = fit(given)
     power = first.a * dps**first.k
     total = first(terms, dps)
     shares = {"c0": first.c0 / total, "c1": terms * first.c1 / total, "e": first.e * power / total}
-    fixed = {name: 0.0 for name, share in shares.items() if np.max(share) < NEGLIGIBLE_SHARE}
+    dropped = {
+        name: 0.0
+        for name, share in shares.items()
+        if name not in given and np.max(share) < NEGLIGIBLE_SHARE
+    }
     for bound in _K_BOUNDS:
-        if abs(first.k - bound) < 1e-6:
-            fixed["k"] = bound
-    return fit(fixed) if fixed else first
+        if "k" not in given and abs(first.k - bound) < 1e-6:
+            dropped["k"] = bound
+    return fit(given | dropped) if dropped else first
 
 
 @dataclass(frozen=True)
@@ -287,6 +296,11 @@ class CostModel:
     hold ``pool_seconds`` (one worker's start-up), ``grid_over_sigma`` (a table
     point over sigma(3, 1, 0)) and seconds per unit of work of each simulation
     model; ``sims`` the measured :class:`AffineLaw` of an engine (``cascade``).
+    ``families`` map a model's cost path (:class:`~cascade_theory.collision.CostHint`)
+    to its ``sigma`` (and ``enclosure``) :class:`TermLaw` in ``(size, digits)``
+    and ``phi_d`` holds the seconds of one solve of ``cutoff_d`` (``"1"``: d = 1,
+    ``"d"``: d > 1), both fitted to ``data/cost_models.json`` and already in the
+    units of :attr:`reference_seconds`.
     """
 
     laws: dict
@@ -294,6 +308,8 @@ class CostModel:
     terms: dict = field(default_factory=dict)
     rates: dict = field(default_factory=dict)
     sims: dict = field(default_factory=dict)
+    families: dict = field(default_factory=dict)
+    phi_d: dict = field(default_factory=dict)
 
     def predict(self, kind: str, digits: int, *, factor: float | None = None) -> float:
         """Predicted seconds of ``kind`` (one of :attr:`laws`) at ``digits`` here."""
@@ -304,12 +320,64 @@ class CostModel:
             factor = machine_factor(self.reference_seconds)
         return self.laws[kind](digits) * factor
 
+    def predict_model(self, kind: str, hint, digits: int, *, factor: float | None = None) -> float:
+        """Predicted seconds of ``kind`` (``sigma`` or ``enclosure``) of a model with ``hint``.
+
+        ``hint`` is the model's :class:`~cascade_theory.collision.CostHint`: path
+        ``"paper"`` is the law of :meth:`predict`, ``"none"`` costs nothing (the
+        model refuses before any work), any other path its family's law at
+        ``(hint.size, digits)``.
+
+        Examples
+        --------
+        >>> from cascade_theory.collision import CostHint
+        >>> m = load_model()
+        >>> m.predict_model("sigma", CostHint("paper"), 30, factor=1.0) == m.predict(
+        ...     "sigma", 30, factor=1.0
+        ... )
+        True
+        >>> m.predict_model("sigma", CostHint("uniform"), 30, factor=1.0) > 0.1
+        True
+        """
+        digits = check_digits(digits)
+        if hint.path == "none":
+            return 0.0
+        if hint.path == "paper":
+            return self.predict(kind, digits, factor=factor)
+        laws = self.families.get(hint.path, {})
+        if kind not in laws:
+            allowed = [p for p, fam in self.families.items() if kind in fam] + ["paper", "none"]
+            raise ParameterError(
+                "cost path", hint.path, "one of " + ", ".join(sorted(allowed)), f"for {kind}"
+            )
+        if factor is None:
+            factor = machine_factor(self.reference_seconds)
+        return laws[kind](hint.size, digits) * factor
+
+
+def _data(name: str) -> dict:
+    text = resources.files("cascade_theory").joinpath("data", name).read_text("utf-8")
+    return json.loads(text)
+
+
+def _families(data: dict, reference: float) -> tuple[dict, dict]:
+    """The model families' laws and the ``cutoff_d`` seconds, in units of ``reference``."""
+    scale = reference / float(data["reference"]["seconds"])
+    families = {
+        path: {
+            kind: TermLaw(**{n: v * scale if n in ("c0", "c1", "a") else v for n, v in fit.items()})
+            for kind, fit in fits.items()
+        }
+        for path, fits in data["fits"].items()
+    }
+    phi_d = {key: seconds * scale for key, seconds in data["phi_d"]["seconds"].items()}
+    return families, phi_d
+
 
 @lru_cache(maxsize=1)
 def load_model() -> CostModel:
-    """The cost model fitted to ``data/cost.json``."""
-    text = resources.files("cascade_theory").joinpath("data", "cost.json").read_text("utf-8")
-    data = json.loads(text)
+    """The cost model fitted to ``data/cost.json`` and ``data/cost_models.json``."""
+    data = _data("cost.json")
     laws = {
         kind: LogLogTable(tuple(entry["digits"]), tuple(entry["seconds"]))
         for kind, entry in data["kinds"].items()
@@ -317,7 +385,8 @@ def load_model() -> CostModel:
     terms = {kind: TermLaw(**fit) for kind, fit in data["fits"].items()}  # fitted by calibrate
     sims = {kind: AffineLaw(**entry["fit"]) for kind, entry in data.get("sim", {}).items()}
     reference = float(data["reference"]["seconds"])
-    return CostModel(laws, reference, terms, dict(data["rates"]), sims)
+    families, phi_d = _families(_data("cost_models.json"), reference)
+    return CostModel(laws, reference, terms, dict(data["rates"]), sims, families, phi_d)
 
 
 @lru_cache(maxsize=4)
@@ -535,7 +604,10 @@ def predict_seconds(kind: str, *, factor: float | None = None, **params) -> floa
     Parameters
     ----------
     kind : str
-        ``sigma``, ``enclosure`` (``digits``); ``phi``, ``one_minus_phi``,
+        ``sigma``, ``enclosure`` (``digits``, and ``model``: a collision model,
+        predicted from its :meth:`~cascade_theory.collision.CollisionModel.cost_hint`;
+        the paper's sigma(3, 1, 0) law without it); ``phi_d`` (``d``: one solve
+        of :mod:`cascade_theory.cutoff_d`); ``phi``, ``one_minus_phi``,
         ``one_minus_phi_asymptotic`` (``x``, ``lam``, ``digits``); ``a_n``,
         ``a_n_asymptotic`` (``n``, ``lam``, ``digits``); ``table`` (``points``,
         ``digits``, ``certified``, ``workers``); ``simulate`` (``scene``: a
@@ -549,6 +621,14 @@ def predict_seconds(kind: str, *, factor: float | None = None, **params) -> floa
     True
     >>> predict_seconds("one_minus_phi", x="2^-200", lam=1, digits=10, factor=1.0) > 1.0
     True
+    >>> from cascade_theory.collision import BetaLaw, RandomRestitutionModel
+    >>> beta = RandomRestitutionModel(3, 1, BetaLaw(2, 3))
+    >>> predict_seconds("sigma", digits=15, model=beta, factor=1.0) > 100 * predict_seconds(
+    ...     "sigma", digits=15, factor=1.0
+    ... )
+    True
+    >>> predict_seconds("phi_d", d=3, factor=1.0) > 1.0
+    True
     """
     model = load_model()
     missing = [p for p in _NEEDS.get(kind, ()) if p not in params]
@@ -559,7 +639,14 @@ def predict_seconds(kind: str, *, factor: float | None = None, **params) -> floa
     if factor is None:
         factor = machine_factor(model.reference_seconds)
     if kind in ("sigma", "enclosure"):
+        if params.get("model") is not None:  # the model says how it computes (CostHint)
+            hint = params["model"].cost_hint()
+            return model.predict_model(kind, hint, params["digits"], factor=factor)
         return model.predict(kind, params["digits"], factor=factor)
+    if kind == "phi_d":
+        from .params import exact
+
+        return model.phi_d["1" if exact(params["d"], "d") == 1 else "d"] * factor
     if kind in ("phi", "one_minus_phi"):
         return model.terms["series"](*_series_work(kind, params)) * factor
     if kind == "one_minus_phi_asymptotic":
@@ -578,6 +665,7 @@ def predict_seconds(kind: str, *, factor: float | None = None, **params) -> floa
 _NEEDS = {
     "sigma": ("digits",),
     "enclosure": ("digits",),
+    "phi_d": ("d",),
     "phi": ("x", "lam", "digits"),
     "one_minus_phi": ("x", "lam", "digits"),
     "one_minus_phi_asymptotic": ("x", "lam", "digits"),
@@ -851,6 +939,219 @@ def calibrate(path=None) -> dict:
         "sim": {"cascade": _calibrate_cascade(reference)},
     }
     data["fits"] = fit_all(data["terms"])
+    if path is not None:
+        write_atomic(path, json.dumps(data, indent=1) + "\n")
+        load_model.cache_clear()
+    return data
+
+
+# ------------------------------------------------- the collision models ----
+MODELS_COMMAND = (
+    'python -c "from cascade_theory.cost import calibrate_models; '
+    "calibrate_models('cascade_theory/data/cost_models.json')\""
+)
+"""The command that measures ``data/cost_models.json`` (from the repository's root)."""
+
+_CLOSED = (15, 30, 60, 120, 400)
+_QUAD = (15, 30, 60, 120)
+CALIBRATION_MODELS = {
+    "soft": {"sigma": [(1, d) for d in _CLOSED], "enclosure": [(1, d) for d in (15, 60, 120, 400)]},
+    "angle-power": {
+        "sigma": [(1, d) for d in _CLOSED],
+        "enclosure": [(1, d) for d in (15, 60, 120, 400)],
+    },
+    "species": {
+        "sigma": [*((2, d) for d in _CLOSED), (3, 15), (3, 60), (3, 120)],
+        "enclosure": [(2, 15), (2, 60), (2, 400), (3, 15), (3, 60)],
+    },
+    "mixture": {
+        "sigma": [(1, 15), (1, 60), (2, 15), (2, 30), (2, 120), (3, 15), (3, 60)],
+        "enclosure": [(1, 15), (2, 15), (2, 60), (3, 15)],
+    },
+    "uniform": {"sigma": [(1, d) for d in _QUAD], "enclosure": [(1, d) for d in (15, 30, 60)]},
+    "beta": {"sigma": [(1, d) for d in _QUAD], "enclosure": [(1, d) for d in (15, 30, 60)]},
+    "quadrature": {"sigma": [(1, d) for d in _QUAD]},
+}
+"""Each cost path's ``(count, digits)`` grid: ``count`` components or species of the model
+of :func:`calibration_model` (its hint's size is what the law is fitted in)."""
+CALIBRATION_PHI_D = ((3, "1/2", "1/2"), (2, 1, 0), (3, 1, "9/10"), (1, 1, "1/2"))
+"""``(d, lam, r)`` of the ``cutoff_d`` calibration (one solve each, the cache cleared)."""
+
+
+def calibration_model(path: str, count: int = 1):
+    """The model measured for the cost path ``path`` with ``count`` components or species.
+
+    One model per path (docs/cost.md, "Model cost hints"): the 3D hard-sphere
+    cases of each family, which is what the family's law is fitted to.
+
+    Examples
+    --------
+    >>> calibration_model("mixture", 2).cost_hint()
+    CostHint(path='mixture', size=2)
+    >>> calibration_model("species", 3).cost_hint()
+    CostHint(path='species', size=9)
+    """
+    from . import collision as c
+    from .collision.species import SpeciesMixture
+
+    if path == "mixture":
+        rs = ("0.2", "0.8", "0.5", "0.35", "0.65")[:count]
+        return c.RestitutionMixture(3, 1, rs, [1] * count)
+    if path == "species":
+        masses = {1: [1], 2: [1, 10], 3: [1, 3, 10]}[count]
+        fractions = {1: ["1"], 2: ["0.5", "0.5"], 3: ["0.3", "0.3", "0.4"]}[count]
+        return SpeciesMixture(3, 1, 0, masses, fractions)
+    one_plus_mu = c.FunctionAngleLaw(lambda mu: 1 + mu, lambda mu: 1 + mu, 2, "1 + mu")
+    factories = {
+        "paper": lambda: c.PaperModel(3, 1, 0),
+        "soft": lambda: c.SoftPotentialModel(3, "-1/2", 0),
+        "angle-power": lambda: c.AngleModel(3, 1, 0, c.PowerAngleLaw(1)),
+        "uniform": lambda: c.RandomRestitutionModel(3, 1, c.UniformLaw(0, "0.5")),
+        "beta": lambda: c.RandomRestitutionModel(3, 1, c.BetaLaw(2, 3)),
+        "quadrature": lambda: c.AngleModel(3, 1, 0, one_plus_mu),
+    }
+    if path not in factories:
+        raise ParameterError(
+            "path", path, "one of " + ", ".join([*factories, "mixture", "species"])
+        )
+    return factories[path]()
+
+
+def model_runs(path: str, count: int, digits: int) -> dict[str, Callable[[], object]]:
+    """The CLI's runs of the calibration model: ``sigma``, and ``enclosure`` if certifiable.
+
+    The species mixture's enclosure is
+    :func:`~cascade_theory.collision.species.sigma_species_certified` (as
+    ``sigma --certified`` runs it), every other model's
+    :func:`~cascade_theory.sigma_enclosure`.
+
+    Examples
+    --------
+    >>> sorted(model_runs("soft", 1, 15))
+    ['enclosure', 'sigma']
+    """
+    from .collision.species import sigma_species_certified
+    from .exponent import sigma, sigma_enclosure
+
+    model = calibration_model(path, count)
+    runs: dict[str, Callable[[], object]] = {"sigma": partial(sigma, model, digits=digits)}
+    if path == "species":
+        runs["enclosure"] = partial(sigma_species_certified, model, digits)
+    elif model.certifiable:
+        runs["enclosure"] = partial(sigma_enclosure, model, digits=digits)
+    return runs
+
+
+def phi_d_run(d: object, lam: object, r: object) -> Callable[[], object]:
+    """One cold ``phi --d D`` point: ``phi_d`` and ``1 - phi_d`` with the solver's cache cleared."""
+    from . import cutoff_d
+
+    def run() -> None:
+        cutoff_d._solve_cached.cache_clear()  # a solve, not a cache hit
+        cutoff_d.phi_d("1/2", lam, d, r, digits=10)
+        try:
+            cutoff_d.one_minus_phi_d("1/2", lam, d, r, digits=10)
+        except ParameterError:
+            pass
+
+    return run
+
+
+def fit_families(rows: dict) -> dict:
+    """The :class:`TermLaw` in ``(size, digits)`` of each path and kind, as dicts.
+
+    No per-call precision term (``e = 0``), and no ``c1`` when the path's sizes
+    never vary (it would lie on the direction of ``c0``).
+
+    Examples
+    --------
+    >>> rows = {"x": {"sigma": [[1, d, 0.5 + 1e-5 * d**2] for d in (15, 60, 120, 400)]}}
+    >>> law = fit_families(rows)["x"]["sigma"]
+    >>> round(law["k"], 3), round(law["c0"], 3), law["c1"]
+    (2.0, 0.5, 0.0)
+    """
+    import dataclasses
+
+    out: dict = {}
+    for path, kinds in rows.items():
+        out[path] = {}
+        for kind, table in kinds.items():
+            fixed = {"e": 0.0}
+            if len({r[0] for r in table}) == 1:
+                fixed["c1"] = 0.0
+            law = fit_term_law([tuple(r) for r in table], fixed)
+            out[path][kind] = dataclasses.asdict(law)
+    return out
+
+
+def _family_time(run: Callable[[], object], reference: float) -> float:
+    """:func:`measure` in units of ``reference``, by the reference timed before and after.
+
+    The mean of the two reference times: one of 0.15 s can fall in another job's
+    time slice, a run of seconds shares the processor over its whole length.  A
+    run under :data:`SLOW_SECONDS` keeps the least of :data:`CALIBRATION_PASSES`.
+    """
+    times = []
+    for _ in range(CALIBRATION_PASSES):
+        before = reference_time()
+        seconds = measure(run, 5, 2)
+        after = reference_time()
+        times.append(seconds * 2 * reference / (before + after))
+        if seconds >= SLOW_SECONDS:
+            break
+    return min(times)
+
+
+def calibrate_models(path=None) -> dict:
+    """Measure each model family's sigma and enclosure and ``cutoff_d`` (about 7 minutes).
+
+    ``calibrate_models("cascade_theory/data/cost_models.json")`` (from the
+    repository's root, :data:`MODELS_COMMAND`) re-calibrates the package's data.
+    Each time is :func:`measure` in units of the reference (:func:`_family_time`;
+    ``cutoff_d`` cold, its cache cleared before each run, in the same way).
+    """
+    from .atomic import write_atomic
+
+    reference = reference_time()
+    rows: dict = {}
+    for fam, grids in CALIBRATION_MODELS.items():
+        rows[fam] = {}
+        for kind, grid in grids.items():
+            table = []
+            for count, digits in grid:
+                size = calibration_model(fam, count).cost_hint().size
+                run = model_runs(fam, count, digits)[kind]
+                table.append([size, digits, _family_time(run, reference)])
+            rows[fam][kind] = table
+    phi_rows = []
+    for d, lam, r in CALIBRATION_PHI_D:
+        phi_rows.append([str(d), str(lam), str(r), _family_time(phi_d_run(d, lam, r), reference)])
+    high = [t for d, _, _, t in phi_rows if d != "1"]
+    data = {
+        "source": f"cost.calibrate_models, {time.strftime('%Y-%m-%d')}, cost._family_time",
+        "command": MODELS_COMMAND,
+        "reference": {
+            "what": "mpmath.hyp2f1(-sqrt(2)/2, 3/2, 5/2, 3/4) at 500 digits, best of 3 rounds",
+            "seconds": reference,
+        },
+        "models": {
+            fam: [
+                repr(calibration_model(fam, n))
+                for n in sorted({c for g in grids.values() for c, _ in g})
+            ]
+            for fam, grids in CALIBRATION_MODELS.items()
+        },
+        "rows": rows,
+        "fits": fit_families(rows),
+        "phi_d": {
+            "what": "phi_d, 1 - phi_d at x = 1/2, 10 digits, one cold solve: [d, lam, r, seconds]",
+            "rows": phi_rows,
+            "seconds": {
+                "1": min(t for d, _, _, t in phi_rows if d == "1"),
+                "d": math.sqrt(min(high) * max(high)),  # the least worst ratio over the rows
+            },
+        },
+    }
     if path is not None:
         write_atomic(path, json.dumps(data, indent=1) + "\n")
         load_model.cache_clear()

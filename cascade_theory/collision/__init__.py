@@ -19,7 +19,7 @@ from .angles import AngleModel, FunctionAngleLaw, PowerAngleLaw
 from .averages import mean_mu_power, mean_mu_power_mp, mean_rate_weight
 from .impact import impact_average_mp
 from .mixture import RestitutionMixture
-from .model import CollisionModel
+from .model import CollisionModel, CostHint
 from .paper import PaperModel
 from .restitution import (
     BetaLaw,
@@ -48,6 +48,7 @@ __all__ = [
     "AngleModel",
     "BetaLaw",
     "CollisionModel",
+    "CostHint",
     "FunctionAngleLaw",
     "PaperModel",
     "PointLaw",

@@ -31,7 +31,7 @@ from ..params import ParameterError, exact
 from ..precision import to_mpf
 from .averages import mean_mu_power
 from .impact import impact_average_mp
-from .model import CollisionModel
+from .model import CollisionModel, CostHint
 from .rule import alpha, alpha_np, beta, beta_np
 from .soft import (
     check_dimension,
@@ -147,6 +147,18 @@ class AngleModel(CollisionModel):
         with mpmath.workdps(dps + self.extra_digits):
             return +main_root_mp(mpmath.mpf(s), self.d, self.lam_eff, self.p)
 
+    @property
+    def certifiable(self) -> bool:
+        """A power law only: a function law's root function is a quadrature, with no Arb bound.
+
+        Examples
+        --------
+        >>> law = FunctionAngleLaw(lambda mu: 1 + mu, lambda mu: 1 + mu, 2, "1 + mu")
+        >>> AngleModel(3, 1, 0, PowerAngleLaw(1)).certifiable, AngleModel(3, 1, 0, law).certifiable
+        (True, False)
+        """
+        return self.lam_eff is not None
+
     def root_function_arb(self, s: flint.arb) -> flint.arb:
         """Eq. (main) at ``lam + 2k`` in Arb (power laws only)."""
         if self.lam_eff is None:
@@ -207,3 +219,13 @@ class AngleModel(CollisionModel):
             "r": str(self.r),
             "angle_law": self.law.as_dict(),
         }
+
+    def cost_hint(self) -> CostHint:
+        """Eq. (main) at ``lam + 2k`` for a power law; the general quadrature for a function law.
+
+        Examples
+        --------
+        >>> AngleModel(3, 1, 0, PowerAngleLaw(1)).cost_hint()
+        CostHint(path='angle-power', size=1)
+        """
+        return CostHint("quadrature" if self.lam_eff is None else "angle-power")

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..params import ParameterError, exact
 from ..precision import to_arb
-from .model import CollisionModel
+from .model import CollisionModel, CostHint
 from .paper import PaperModel
 from .rule import alpha_np, beta_np
 from .soft import main_root_arb
@@ -148,3 +148,13 @@ class RestitutionMixture(CollisionModel):
             "r": [str(c.r) for c in self.components],
             "weights": [str(w) for w in self.weights],
         }
+
+    def cost_hint(self) -> CostHint:
+        """One unit per component: its quadrature (sigma), its closed form in Arb (enclosure).
+
+        Examples
+        --------
+        >>> RestitutionMixture(3, 1, ["0.2", "0.8"], [1, 3]).cost_hint()
+        CostHint(path='mixture', size=2)
+        """
+        return CostHint("mixture", len(self.components))

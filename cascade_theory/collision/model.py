@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Callable
+from dataclasses import dataclass
 from fractions import Fraction
 
 import mpmath
@@ -31,7 +32,40 @@ import numpy as np
 
 from ..params import Params
 
-__all__ = ["CollisionModel", "ParamsModel"]
+__all__ = ["CollisionModel", "CostHint", "ParamsModel"]
+
+
+@dataclass(frozen=True)
+class CostHint:
+    """What the cost model needs to predict a model's sigma (and enclosure) time.
+
+    The cost model (:func:`cascade_theory.cost.predict_seconds`) asks a model
+    for its hint and never checks the model's class: ``path`` names the law
+    calibrated for that way of computing the exponent (``data/cost_models.json``,
+    docs/cost.md), ``size`` the units of work it repeats (the components of a
+    finite law of ``r``, the ``K^2`` entries of a species mixture's matrix).
+
+    Attributes
+    ----------
+    path : str
+        ``"paper"`` (Eq. (main) on the paper's solver), ``"soft"`` (Eq. (main)
+        through the general solver), ``"angle-power"`` (Eq. (main) at the
+        effective index), ``"mixture"`` (the components' quadratures; in Arb a
+        finite sum of closed forms), ``"uniform"`` and ``"beta"`` (a quadrature
+        over ``r`` of a 2F1), ``"species"`` (the Perron root of a ``K x K``
+        matrix), ``"quadrature"`` (the general quadrature of Eq. (root)) or
+        ``"none"`` (the model refuses before any evaluation).
+    size : int
+        Units of work of the path (1 unless the path repeats a unit).
+
+    Examples
+    --------
+    >>> CostHint("mixture", 3)
+    CostHint(path='mixture', size=3)
+    """
+
+    path: str
+    size: int = 1
 
 
 class CollisionModel(abc.ABC):
@@ -120,6 +154,21 @@ class CollisionModel(abc.ABC):
         digit (the conformance battery checks it).
         """
         return None
+
+    def cost_hint(self) -> CostHint:
+        """What the cost model needs to predict this model's sigma time (:class:`CostHint`).
+
+        The general path: the solver on the quadrature of Eq. (root).  A model
+        with a faster path (a closed form, a reduced integral) says which.
+
+        Examples
+        --------
+        >>> from cascade_theory.collision import FunctionAngleLaw, AngleModel
+        >>> law = FunctionAngleLaw(lambda mu: 1 + mu, lambda mu: 1 + mu, 2, "1 + mu")
+        >>> AngleModel(3, 1, 0, law).cost_hint()
+        CostHint(path='quadrature', size=1)
+        """
+        return CostHint("quadrature")
 
     def text(self) -> str:
         """The model in its text form, read back by :func:`cascade_theory.collision.parse_model`.

@@ -18,7 +18,7 @@ from ..params import Params
 from ..precision import to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
-from .model import ParamsModel
+from .model import CostHint, ParamsModel
 from .rule import alpha, alpha_np, beta, beta_np, m_s, m_s_arb
 
 __all__ = ["PaperModel"]
@@ -119,3 +119,13 @@ class PaperModel(ParamsModel):
     def as_dict(self) -> dict:
         """``{"model": "paper", "d": ..., "lam": ..., "r": ...}`` with exact values as strings."""
         return {"model": self.name, "d": str(self.d), "lam": str(self.lam), "r": str(self.r)}
+
+    def cost_hint(self) -> CostHint:
+        """Eq. (main) on the paper's solver: the ``sigma`` and ``enclosure`` laws of the cost model.
+
+        Examples
+        --------
+        >>> PaperModel(3, 1, 0).cost_hint()
+        CostHint(path='paper', size=1)
+        """
+        return CostHint("paper")

@@ -42,7 +42,7 @@ from ..precision import to_arb, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
 from .mixture import RestitutionMixture
-from .model import CollisionModel
+from .model import CollisionModel, CostHint
 from .paper import PaperModel
 from .rule import alpha, alpha_np, beta, beta_np
 from .soft import (
@@ -146,6 +146,8 @@ class UniformLaw:
 
     lo: Fraction
     hi: Fraction
+    cost_path = "uniform"
+    """The cost model's law of a model with this law of ``r`` (:class:`CostHint`)."""
 
     def __init__(self, lo: object, hi: object) -> None:
         lo_ = check_restitution(lo, "lo")
@@ -219,6 +221,8 @@ class BetaLaw:
         object.__setattr__(self, "b", exact(b, "b"))
 
     p_min = Fraction(0)
+    cost_path = "beta"
+    """The cost model's law of a model with this law of ``r`` (:class:`CostHint`)."""
 
     def as_dict(self) -> dict:
         """``{"law": "beta", "a": ..., "b": ...}``."""
@@ -380,6 +384,16 @@ class RandomRestitutionModel(CollisionModel):
     def as_dict(self) -> dict:
         """Model name, ``d``, ``lam`` and the law of ``r``."""
         return {"model": self.name, "d": str(self.d), "lam": str(self.lam), "r": self.law.as_dict()}
+
+    def cost_hint(self) -> CostHint:
+        """A quadrature over ``r`` of Eq. (main)'s 2F1: the law's own path (uniform or beta).
+
+        Examples
+        --------
+        >>> RandomRestitutionModel(3, 1, BetaLaw(2, 3)).cost_hint()
+        CostHint(path='beta', size=1)
+        """
+        return CostHint(self.law.cost_path)
 
 
 def _hyp_integrand(s: flint.arb, b: flint.arb, c: flint.arb) -> Callable:
@@ -824,3 +838,13 @@ class ViscoelasticModel(CollisionModel):
         """Model name, ``d``, ``lam`` and the law."""
         r = self.law.as_dict() if hasattr(self.law, "as_dict") else repr(self.law)
         return {"model": self.name, "d": str(self.d), "lam": str(self.lam), "r": r}
+
+    def cost_hint(self) -> CostHint:
+        """No work: the exponent is refused before any evaluation (:meth:`local_model`).
+
+        Examples
+        --------
+        >>> ViscoelasticModel(3, 1, ViscoelasticLaw("0.9")).cost_hint()
+        CostHint(path='none', size=1)
+        """
+        return CostHint("none")

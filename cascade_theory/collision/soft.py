@@ -38,7 +38,7 @@ from ..params import ParameterError, check_digits, exact
 from ..precision import at_two_precisions, fraction_digits, to_arb, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
-from .model import CollisionModel
+from .model import CollisionModel, CostHint
 from .rule import alpha, alpha_np, beta, beta_np
 
 __all__ = [
@@ -224,6 +224,16 @@ class SoftPotentialModel(CollisionModel):
     def as_dict(self) -> dict:
         """Model name, ``d``, ``lam``, ``r`` (exact, as strings)."""
         return {"model": self.name, "d": str(self.d), "lam": str(self.lam), "r": str(self.r)}
+
+    def cost_hint(self) -> CostHint:
+        """Eq. (main) through the general solver (docs/cost.md, "Model cost hints").
+
+        Examples
+        --------
+        >>> SoftPotentialModel(3, "-0.5", 0).cost_hint()
+        CostHint(path='soft', size=1)
+        """
+        return CostHint("soft")
 
 
 def grazing_root_function(s, d: Fraction, p: Fraction) -> mpmath.mpf:

@@ -78,7 +78,7 @@ from ..params import ParameterError, Params, exact
 from ..precision import VerificationError, arb_workdps, decimal_nearest, to_arb, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
-from .model import ParamsModel
+from .model import CostHint, ParamsModel
 
 __all__ = [
     "MixtureCascade",
@@ -509,6 +509,16 @@ class SpeciesMixture(ParamsModel):
         eig = flint.acb_mat(flint.arb_mat(T)).eig()
         best = max(eig, key=lambda z: float(z.real.mid()))
         return best.real
+
+    def cost_hint(self) -> CostHint:
+        """The Perron root of the ``K x K`` transfer matrix: ``K^2`` entries of 2F1s each.
+
+        Examples
+        --------
+        >>> SpeciesMixture(3, 1, 0, [1, 10], ["0.5", "0.5"]).cost_hint()
+        CostHint(path='species', size=4)
+        """
+        return CostHint("species", self.K * self.K)
 
 
 def _sample_mu(rng: np.random.Generator, n: int, d: float, lam: float) -> np.ndarray:
