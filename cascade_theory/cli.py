@@ -712,7 +712,12 @@ def _phi_d_budget(args: argparse.Namespace, xs: list, lams: list, P, digits: int
     """
     from .cost import format_seconds, predict_seconds
     from .cutoff import check_lam
+    from .cutoff_d import MAX_DIGITS_D, _check
 
+    if digits > MAX_DIGITS_D:  # the solver's own checks, before the prediction
+        raise ParameterError("digits", digits, f"1 <= digits <= {MAX_DIGITS_D} (double precision)")
+    for lam in lams:
+        _check(lam, P.d, P.r)
     one = predict_seconds("phi_d", d=P.d)
     seen: set = set()
     points = []
@@ -1117,8 +1122,9 @@ def _model_table(args: argparse.Namespace, digits: int) -> int:
     from .tables import Table, render
 
     models = _models(args)  # every point validated before any work
-    # certified rows compute the enclosure only (its own sigma included)
-    _models_budget(args, models, digits, "a table", sigma=not args.certified)
+    if _max_seconds(args) is not None or sys.stderr.isatty():  # else no one reads it
+        # certified rows compute the enclosure only (its own sigma included)
+        _models_budget(args, models, digits, "a table", sigma=not args.certified)
     out = _out_path(args.out, "out")
     rows, bounds = [], []
     for (d, lam, r), model in models:

@@ -966,10 +966,10 @@ CALIBRATION_MODELS = {
     },
     "mixture": {
         "sigma": [(1, 15), (1, 60), (2, 15), (2, 30), (2, 120), (3, 15), (3, 60)],
-        "enclosure": [(1, 15), (2, 15), (2, 60), (3, 15)],
+        "enclosure": [(1, 15), (2, 15), (2, 60), (2, 120), (3, 15)],
     },
-    "uniform": {"sigma": [(1, d) for d in _QUAD], "enclosure": [(1, d) for d in (15, 30, 60)]},
-    "beta": {"sigma": [(1, d) for d in _QUAD], "enclosure": [(1, d) for d in (15, 30, 60)]},
+    "uniform": {"sigma": [(1, d) for d in _QUAD], "enclosure": [(1, d) for d in _QUAD]},
+    "beta": {"sigma": [(1, d) for d in _QUAD], "enclosure": [(1, d) for d in _QUAD]},
     "quadrature": {"sigma": [(1, d) for d in _QUAD]},
 }
 """Each cost path's ``(count, digits)`` grid: ``count`` components or species of the model
@@ -1094,7 +1094,7 @@ def _family_time(run: Callable[[], object], reference: float) -> float:
     times = []
     for _ in range(CALIBRATION_PASSES):
         before = reference_time()
-        seconds = measure(run, 5, 2)
+        seconds = measure(run, 5, 1)  # a slow run: its warm-up, then one timed run
         after = reference_time()
         times.append(seconds * 2 * reference / (before + after))
         if seconds >= SLOW_SECONDS:

@@ -234,6 +234,12 @@ def test_phi_in_d_greater_than_1_is_refused_before_the_solve():
     assert_refused(out, seconds, "2 solves of cutoff_d")
 
 
+def test_phi_in_d_greater_than_1_checks_its_parameters_before_predicting():
+    out, _ = run("phi", "--d", "5", "--lam", "1", "--x", "1", "--max-seconds", "0.01")
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert "d = 5 is out of range" in out.stderr and "predicted" not in out.stderr
+
+
 def test_a_viscoelastic_r_gives_its_own_error_not_a_budget_refusal():
     out, _ = run(
         "sigma", "--d", "3", "--lam", "1", "--r", "viscoelastic:0.9:0", "--max-seconds", "0.01"
