@@ -717,7 +717,7 @@ def _phi_d_budget(args: argparse.Namespace, xs: list, lams: list, P, digits: int
     if digits > MAX_DIGITS_D:  # the solver's own checks, before the prediction
         raise ParameterError("digits", digits, f"1 <= digits <= {MAX_DIGITS_D} (double precision)")
     for lam in lams:
-        _check(lam, P.d, P.r)
+        _check(lam, args.d, P.r)  # d as typed, in the error
     one = predict_seconds("phi_d", d=P.d)
     seen: set = set()
     points = []

@@ -200,11 +200,13 @@ def test_sigma_of_a_random_r_is_refused_before_any_work(r):
 
 
 def test_sigma_of_a_uniform_law_at_400_digits_is_refused():
+    # predicted about 17 s (it ran 17 s on 0.03 s predicted); whether a --digits option
+    # fits 1 s depends on the machine factor, so only the refusal is asserted
     out, seconds = run(
         "sigma", "--d", "3", "--lam", "1", "--r", "uniform:0.6:0.95", "--digits", "400",
         "--max-seconds", "1",
     )  # fmt: skip
-    assert_refused(out, seconds, "random-restitution at 400 digits", "--digits ")
+    assert_refused(out, seconds, "random-restitution at 400 digits", "cheaper:")
 
 
 def test_a_certified_species_mixture_is_refused_with_its_own_law():
