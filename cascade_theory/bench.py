@@ -748,7 +748,7 @@ def _model_cases(quick: bool) -> list[tuple[str, str, dict, Callable[[], object]
         params = {"digits": MODEL_DIGITS, "model": model}
         if quick and predict_seconds("sigma", factor=1.0, **params) > 0.1:
             continue
-        where = f"{path}: {model.name}, size {model.cost_hint().size}"
+        where = f"{path}, size {model.cost_hint().size}"
         for kind, run in model_runs(path, count, MODEL_DIGITS).items():
             cases.append((kind, where, params, run))
     if not quick:

@@ -265,9 +265,9 @@ def test_phi_json_away_from_the_paper_series_has_its_prediction_and_time():
 # ---------------------------------------------------------------- bench ----
 def test_bench_cost_has_a_row_for_every_model_family_and_phi_d():
     cases = _model_cases(quick=False)
-    paths = {where.split(":")[0] for kind, where, *_ in cases if kind == "sigma"}
+    paths = {where.split(",")[0] for kind, where, *_ in cases if kind == "sigma"}
     assert paths == set(CALIBRATION_MODELS)
-    enclosed = {where.split(":")[0] for kind, where, *_ in cases if kind == "enclosure"}
+    enclosed = {where.split(",")[0] for kind, where, *_ in cases if kind == "enclosure"}
     assert enclosed == {p for p, grids in CALIBRATION_MODELS.items() if "enclosure" in grids}
     assert [kind for kind, *_ in cases].count("phi_d") == 1
     for kind, _, params, _ in cases:  # each row is predicted from the model's hint
