@@ -712,12 +712,12 @@ def _phi_d_budget(args: argparse.Namespace, xs: list, lams: list, P, digits: int
     """
     from .cost import format_seconds, predict_seconds
     from .cutoff import check_lam
-    from .cutoff_d import MAX_DIGITS_D, _check
+    from .cutoff_d import MAX_DIGITS_D, check_cutoff_d
 
     if digits > MAX_DIGITS_D:  # the solver's own checks, before the prediction
         raise ParameterError("digits", digits, f"1 <= digits <= {MAX_DIGITS_D} (double precision)")
     for lam in lams:
-        _check(lam, args.d, P.r)  # d as typed, in the error
+        check_cutoff_d(lam, args.d, P.r)  # d as typed, in the error
     one = predict_seconds("phi_d", d=P.d)
     seen: set = set()
     points = []
@@ -1781,10 +1781,14 @@ def _print_bench(rep) -> None:
             for r in rep.of(CostCheck)
         ],
     )  # fmt: skip
-    checks = rep.of(CostCheck)
-    if checks:
-        from .bench import worst_cost_check
+    _print_worst_cost(console, rep.of(CostCheck))
 
+
+def _print_worst_cost(console, checks: list) -> None:
+    """The count within a factor of 2 and the worst ratio predicted/measured of bench cost."""
+    from .bench import worst_cost_check
+
+    if checks:
         w = worst_cost_check(checks)
         inside = sum(r.within_factor_2 for r in checks)
         console.print(

@@ -1055,7 +1055,7 @@ def phi_d_run(d: object, lam: object, r: object) -> Callable[[], object]:
     from . import cutoff_d
 
     def run() -> None:
-        cutoff_d._solve_cached.cache_clear()  # a solve, not a cache hit
+        cutoff_d.clear_solutions()  # a solve, not a cache hit
         cutoff_d.phi_d("1/2", lam, d, r, digits=10)
         try:
             cutoff_d.one_minus_phi_d("1/2", lam, d, r, digits=10)

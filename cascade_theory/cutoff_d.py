@@ -95,6 +95,8 @@ __all__ = [
     "UNVERIFIED_CORNER",
     "CutoffAsymptotics",
     "CutoffSolution",
+    "check_cutoff_d",
+    "clear_solutions",
     "event_density",
     "log_slope",
     "measure_asymptotics",
@@ -742,6 +744,33 @@ def _resolved(P: Params, S: _Setup, n: int) -> tuple[CutoffSolution, float]:
         if error <= 10.0**-MAX_DIGITS_D:
             break
     return sol, error
+
+
+def check_cutoff_d(lam: object, d: object, r: object) -> Params:
+    """The checks of :func:`solve_cutoff_d` on ``(lam, d, r)``, without solving.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`solve_cutoff_d` would, before any work (the CLI checks before it
+        predicts the solve's time).
+
+    Examples
+    --------
+    >>> check_cutoff_d(1, 3, 0).d
+    Fraction(3, 1)
+    """
+    return _check(lam, d, r)
+
+
+def clear_solutions() -> None:
+    """Forget the cached solutions: the next :func:`solve_cutoff_d` solves (cost calibration).
+
+    Examples
+    --------
+    >>> clear_solutions()
+    """
+    _solve_cached.cache_clear()
 
 
 @functools.lru_cache(maxsize=32)
