@@ -34,6 +34,7 @@ from cascade_theory.cost import (
     TermLaw,
     calibration_model,
     fit_families,
+    fit_term_law,
     load_model,
     predict_seconds,
 )
@@ -288,3 +289,16 @@ def test_the_family_grids_fit_their_paths():
             assert model.cost_hint().path == path
             runs = cost.model_runs(path, count, 15)
             assert ("enclosure" in runs) == ("enclosure" in grids), path
+
+
+@pytest.mark.machine
+def test_fixed_parameters_stay_fixed_and_the_rest_is_recovered():
+    # c0 + size a digits^k with c1 = e = 0 given: the fit recovers c0, a, k and keeps the zeros
+    rows = [(1, d, 0.4 + 2e-5 * d**1.7) for d in (15, 30, 60, 120, 400)]
+    law = fit_term_law(rows, {"c1": 0.0, "e": 0.0})
+    assert law.c1 == 0.0 and law.e == 0.0
+    assert (law.c0, law.a, law.k) == pytest.approx((0.4, 2e-5, 1.7), rel=1e-5)
+    # a size that varies determines c1: c0 + n (c1 + a d^k)
+    rows = [(n, d, 0.01 + n * (0.3 + 1e-4 * d**1.2)) for n in (1, 2, 4) for d in (15, 60, 120)]
+    law = fit_term_law(rows, {"e": 0.0})
+    assert (law.c0, law.c1, law.a, law.k) == pytest.approx((0.01, 0.3, 1e-4, 1.2), rel=1e-4)
