@@ -1111,7 +1111,7 @@ def _family_time(run: Callable[[], object], reference: float) -> float:
 
 
 def calibrate_models(path=None) -> dict:
-    """Measure each model family's sigma and enclosure and ``cutoff_d`` (about 7 minutes).
+    """Measure each model family's sigma and enclosure and ``cutoff_d`` (about 9 minutes).
 
     ``calibrate_models("cascade_theory/data/cost_models.json")`` (from the
     repository's root, :data:`MODELS_COMMAND`) re-calibrates the package's data.
