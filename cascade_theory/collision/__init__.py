@@ -26,7 +26,7 @@ from .angles import AngleModel, FunctionAngleLaw, PowerAngleLaw
 from .averages import mean_mu_power, mean_mu_power_mp, mean_rate_weight
 from .impact import impact_average_mp
 from .mixture import RestitutionMixture
-from .model import CollisionModel, is_model
+from .model import CollisionModel, CostHint, is_model
 from .paper import PaperModel
 from .registry import (
     is_law_text,
@@ -67,6 +67,7 @@ __all__ = [
     "AngleModel",
     "BetaLaw",
     "CollisionModel",
+    "CostHint",
     "FunctionAngleLaw",
     "PaperModel",
     "PointLaw",

@@ -32,7 +32,7 @@ from ..params import ParameterError, exact
 from ..precision import to_mpf
 from .averages import mean_mu_power
 from .impact import impact_average_mp
-from .model import CollisionModel
+from .model import CollisionModel, CostHint
 from .rule import alpha, alpha_np, beta, beta_np
 from .soft import check_dimension, check_restitution, check_soft_lam
 
@@ -242,3 +242,13 @@ class AngleModel(CollisionModel):
             "r": str(self.r),
             "angle_law": self.law.as_dict(),
         }
+
+    def cost_hint(self) -> CostHint:
+        """Eq. (main) at ``lam + 2k`` for a power law; the general quadrature for a function law.
+
+        Examples
+        --------
+        >>> AngleModel(3, 1, 0, PowerAngleLaw(1)).cost_hint()
+        CostHint(path='angle-power', size=1)
+        """
+        return CostHint("quadrature" if self.lam_eff is None else "angle-power")

@@ -27,7 +27,7 @@ import numpy as np
 from ..main_equation import main_root_arb
 from ..params import ParameterError, exact
 from ..precision import to_arb
-from .model import CollisionModel, gas_runs, gas_view
+from .model import CollisionModel, CostHint, gas_runs, gas_view
 from .paper import PaperModel
 from .rule import alpha_np, beta_np
 
@@ -175,3 +175,13 @@ class RestitutionMixture(CollisionModel):
             "r": [str(c.r) for c in self.components],
             "weights": [str(w) for w in self.weights],
         }
+
+    def cost_hint(self) -> CostHint:
+        """One unit per component: its quadrature (sigma), its closed form in Arb (enclosure).
+
+        Examples
+        --------
+        >>> RestitutionMixture(3, 1, ["0.2", "0.8"], [1, 3]).cost_hint()
+        CostHint(path='mixture', size=2)
+        """
+        return CostHint("mixture", len(self.components))

@@ -68,7 +68,6 @@ import functools
 import math
 from collections.abc import Callable, Sequence
 from fractions import Fraction
-from typing import TYPE_CHECKING
 
 import flint
 import mpmath
@@ -79,10 +78,7 @@ from ..params import ParameterError, Params, exact
 from ..precision import VerificationError, arb_workdps, to_arb, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
-from .model import CollisionModel, ParamsModel, gas_runs, gas_view
-
-if TYPE_CHECKING:
-    pass
+from .model import CollisionModel, CostHint, ParamsModel, gas_runs, gas_view
 
 __all__ = [
     "SpeciesMixture",
@@ -593,6 +589,16 @@ class SpeciesMixture(ParamsModel):
         True
         """
         return self.perron_arb(s) - 1
+
+    def cost_hint(self) -> CostHint:
+        """The Perron root of the ``K x K`` transfer matrix: ``K^2`` entries of 2F1s each.
+
+        Examples
+        --------
+        >>> SpeciesMixture(3, 1, 0, [1, 10], ["0.5", "0.5"]).cost_hint()
+        CostHint(path='species', size=4)
+        """
+        return CostHint("species", self.K * self.K)
 
 
 def perron_root_bounds_arb(T: Sequence[Sequence[flint.arb]]) -> flint.arb:
