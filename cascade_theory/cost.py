@@ -963,11 +963,6 @@ MODELS_COMMAND = (
 _CLOSED = (15, 30, 60, 120, 400)
 _QUAD = (15, 30, 60, 120)
 CALIBRATION_MODELS = {
-    "soft": {"sigma": [(1, d) for d in _CLOSED], "enclosure": [(1, d) for d in (15, 60, 120, 400)]},
-    "angle-power": {
-        "sigma": [(1, d) for d in _CLOSED],
-        "enclosure": [(1, d) for d in (15, 60, 120, 400)],
-    },
     "species": {
         "sigma": [*((2, d) for d in _CLOSED), (3, 15), (3, 60), (3, 120)],
         "enclosure": [(2, 15), (2, 60), (2, 400), (3, 15), (3, 60)],
@@ -1012,8 +1007,6 @@ def calibration_model(path: str, count: int = 1):
     one_plus_mu = c.FunctionAngleLaw(lambda mu: 1 + mu, lambda mu: 1 + mu, 2, "1 + mu")
     factories = {
         "paper": lambda: c.PaperModel(3, 1, 0),
-        "soft": lambda: c.SoftPotentialModel(3, "-1/2", 0),
-        "angle-power": lambda: c.AngleModel(3, 1, 0, c.PowerAngleLaw(1)),
         "uniform": lambda: c.RandomRestitutionModel(3, 1, c.UniformLaw(0, "0.5")),
         "beta": lambda: c.RandomRestitutionModel(3, 1, c.BetaLaw(2, 3)),
         "quadrature": lambda: c.AngleModel(3, 1, 0, one_plus_mu),
@@ -1029,17 +1022,16 @@ def model_runs(path: str, count: int, digits: int) -> dict[str, Callable[[], obj
     """The CLI's runs of the calibration model: ``sigma``, and ``enclosure`` if certifiable.
 
     The species mixture's enclosure is
-    :func:`~cascade_theory.collision.species.sigma_species_certified` (as
+    :func:`~cascade_theory.sigma_species_certified` (as
     ``sigma --certified`` runs it), every other model's
     :func:`~cascade_theory.sigma_enclosure`.
 
     Examples
     --------
-    >>> sorted(model_runs("soft", 1, 15))
+    >>> sorted(model_runs("uniform", 1, 15))
     ['enclosure', 'sigma']
     """
-    from .collision.species import sigma_species_certified
-    from .exponent import sigma, sigma_enclosure
+    from .exponent import sigma, sigma_enclosure, sigma_species_certified
 
     model = calibration_model(path, count)
     runs: dict[str, Callable[[], object]] = {"sigma": partial(sigma, model, digits=digits)}

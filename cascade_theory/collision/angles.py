@@ -249,6 +249,6 @@ class AngleModel(CollisionModel):
         Examples
         --------
         >>> AngleModel(3, 1, 0, PowerAngleLaw(1)).cost_hint()
-        CostHint(path='angle-power', size=1)
+        CostHint(path='paper', size=1)
         """
-        return CostHint("quadrature" if self.lam_eff is None else "angle-power")
+        return CostHint("quadrature" if self.lam_eff is None else "paper")  # Eq. (main) at lam_eff

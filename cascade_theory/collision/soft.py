@@ -197,14 +197,14 @@ class SoftPotentialModel(CollisionModel):
         return {"model": self.name, "d": str(self.d), "lam": str(self.lam), "r": str(self.r)}
 
     def cost_hint(self) -> CostHint:
-        """Eq. (main) through the general solver (docs/cost.md, "Model cost hints").
+        """Eq. (main) on the paper's solver (:meth:`closed_form`): the paper's cost law.
 
         Examples
         --------
         >>> SoftPotentialModel(3, "-0.5", 0).cost_hint()
-        CostHint(path='soft', size=1)
+        CostHint(path='paper', size=1)
         """
-        return CostHint("soft")
+        return CostHint("paper")
 
 
 def grazing_root_function(s, d: Fraction, p: Fraction) -> mpmath.mpf:
