@@ -340,8 +340,19 @@ def _slope_loss(slope: mpmath.mpf | None) -> int:
 def _params(d: object, lam: object, r: object) -> Params:
     if isinstance(d, Params):
         return d
-    d, lam, r = (parse_exact(x, n) if isinstance(x, str) else x for x, n in _named(d, lam, r))
+    d, lam, r = (_sum_or_text(x, n) for x, n in _named(d, lam, r))
     return Params(d, lam, r)
+
+
+def _sum_or_text(x: object, name: str) -> object:
+    """A sum such as ``"1-1e-3"`` read exactly (as the CLI reads it); anything else as given."""
+    if not isinstance(x, str):
+        return x
+    try:
+        exact(x, name)
+    except ParameterError:
+        return parse_exact(x, name)  # a sum, or the error that names the text
+    return x
 
 
 def _named(d: object, lam: object, r: object) -> tuple:

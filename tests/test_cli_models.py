@@ -241,9 +241,11 @@ def test_table_with_model_options(tmp_path):
     assert out.returncode == 0, out.stderr
     lines = target.read_text().splitlines()
     assert lines[0].startswith("# ") and "species-mixture" in lines[0]
-    assert lines[1] == "d,lam,r,sigma,lower,upper"
+    # masses, fractions and radii are columns since issue 25 (they were a % comment)
+    assert lines[1] == "d,lam,r,m_1,m_2,x_1,x_2,R_1,R_2,sigma,lower,upper"
     cells = lines[2].split(",")
-    assert cells[:3] == ["2", "0", "0.5"]
+    assert cells[:9] == ["2", "0", "0.5", "1", "1", "0.5", "0.5", "1", "1"]
+    cells = cells[6:]
     # equal masses: the paper's 2D Maxwell value at r = 0.5 by the quadrature of Eq. (root)
     ref = root_by_quadrature(2, 0, [("0.5", 1)], guess="3.4")
     assert abs(mpmath.mpf(cells[3]) - ref) < mpmath.mpf("1e-10")

@@ -12,11 +12,10 @@ import numpy as np
 import pytest
 
 from cascade_theory import sigma
-from cascade_theory.collision import PaperModel
+from cascade_theory.collision import PaperModel, parse_restitution
 from cascade_theory.collision.restitution import (
     ViscoelasticLaw,
     ViscoelasticModel,
-    parse_restitution,
     restitution_model,
 )
 from cascade_theory.params import ParameterError

@@ -34,6 +34,7 @@ from collections.abc import Callable, Sequence
 
 from ..params import ParameterError, parse_exact
 from .angles import AngleModel, PowerAngleLaw
+from .mixture import RestitutionMixture
 from .model import CollisionModel
 from .restitution import BetaLaw, FiniteLaw, PointLaw, UniformLaw, ViscoelasticLaw
 from .species import SpeciesMixture
@@ -355,8 +356,8 @@ def model_from_table(table: dict, d: object, lam: object, r: object) -> Collisio
                 f"collision.restitution.{bad[0]}", value[bad[0]], "values, weights"
             )
 
-        def finite(v: dict):
-            return FiniteLaw(v.get("values", []), v.get("weights", [])).model(d, lam)
+        def finite(v: dict):  # each value is an r of the paper's model: errors name r
+            return RestitutionMixture(d, lam, v.get("values", []), v.get("weights", []))
 
         return _scene_value(finite, value, "collision.restitution")
     species = [k for k in ("masses", "fractions", "radii") if k in table]

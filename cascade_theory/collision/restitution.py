@@ -124,7 +124,7 @@ class FiniteLaw:
             raise ParameterError(
                 "weights", ws, f"one positive weight per restitution value ({len(vs)})"
             )
-        rs = tuple(check_restitution(v, "r") for v in vs)
+        rs = tuple(check_restitution(v, "values") for v in vs)
         ws_ = [exact(w, "weights") for w in ws]
         if any(w <= 0 for w in ws_):
             raise ParameterError("weights", ws, "positive numbers")

@@ -357,7 +357,8 @@ def _check_cooling_d(scene: Scene) -> None:
         raise ParameterError("scene.d", scene.d, "1, 2 or 3 for the cooling cascade")
     if not 0 < scene.lam <= 1:
         raise ParameterError("scene.lam", scene.lam, "0 < lam <= 1 for the cooling cascade")
-    if scene.collision.paper_reduction() is not scene.collision:
+    model = scene.collision  # a new model each time the property is read: ask one of them
+    if model.paper_reduction() is not model:
         raise ParameterError(
             "collision", scene.collision_table, "the paper's model (no [collision] table)"
         )
