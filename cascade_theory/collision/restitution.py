@@ -477,12 +477,15 @@ class RandomRestitutionModel(CollisionModel):
     def cost_hint(self) -> CostHint:
         """A quadrature over ``r`` of Eq. (main)'s 2F1: the law's own path (uniform or beta).
 
+        A registered law without a ``cost_path`` is predicted as the uniform law's
+        quadrature (the same work: one tanh-sinh quadrature over ``r``).
+
         Examples
         --------
         >>> RandomRestitutionModel(3, 1, BetaLaw(2, 3)).cost_hint()
         CostHint(path='beta', size=1)
         """
-        return CostHint(self.law.cost_path)
+        return CostHint(getattr(self.law, "cost_path", "uniform"))
 
 
 def _hyp_integrand(s: flint.arb, b: flint.arb, c: flint.arb) -> Callable:
