@@ -811,7 +811,7 @@ def sigma_enclosure(
         lo, hi = _outward(exact_value, exact_value, prec)
         return Enclosure(lo, hi, digits, "exact: p + q = 1 (Eq. (sigma-1d))")
     low, high = shift + 1, shift + 2
-    if 10 * (high - low) <= 4 * low / Fraction(10) ** digits:  # huge d: the bounds suffice
+    if _bounds_suffice(shift, digits):  # huge d: the bounds suffice
         lo, hi = _outward(low, high, prec)
         return Enclosure(lo, hi, digits, "the bounds d + 1 + lam <= sigma <= d + 2 + lam (Sec. V)")
     dps += ARB_GUARD + dps // 60  # Arb's bound on 2F1 costs digits: else dps would double
@@ -872,6 +872,15 @@ def _sign_change(G_arb, center, shift, digits: int, dps: int, tries: int, what: 
     with mpmath.workdps(digits + 8):
         half = center * mpmath.mpf(10) ** (-digits) * mpmath.mpf("0.45")
         lower, upper = center - half, center + half  # exact binary numbers
+    return _signs_at(G_arb, lower, upper, shift, digits, dps, tries, what, name)
+
+
+def _signs_at(G_arb, lower, upper, shift, digits: int, dps: int, tries: int, what: str, name: str):
+    """Prove ``G(lower - shift) > 0 > G(upper - shift)`` in Arb at exact binary ``lower, upper``.
+
+    The Arb precision starts at ``dps`` digits and doubles, at most ``tries`` times,
+    until both signs are decided.
+    """
     for _ in range(tries):
         with arb_workdps(dps):
             g_lo = G_arb(to_arb(lower) - to_arb(shift))
@@ -889,6 +898,18 @@ def _sign_change(G_arb, center, shift, digits: int, dps: int, tries: int, what: 
         f"sigma_enclosure: signs undecided at {dps // 2} digits for {what} "
         f"(G(lower) = {g_lo}, G(upper) = {g_hi})"
     )
+
+
+def _bounds_suffice(shift: Fraction, digits: int) -> bool:
+    """Whether ``[shift + 1, shift + 2]`` (Sec. V's bounds) is already ``digits`` digits wide.
+
+    Examples
+    --------
+    >>> _bounds_suffice(Fraction(10**17 + 1), 15), _bounds_suffice(Fraction(10**17 + 1), 17)
+    (True, False)
+    """
+    low, high = shift + 1, shift + 2
+    return 10 * (high - low) <= 4 * low / Fraction(10) ** digits
 
 
 def _outward(low: Fraction, high: Fraction, prec: int) -> tuple[mpmath.mpf, mpmath.mpf]:
@@ -919,9 +940,19 @@ def _model_enclosure(model: CollisionModel, digits: int) -> Enclosure:
         ) from None
     eq = ModelEquation(model)
     dps = digits + GUARD + eq.extra
+    shift = _shift(model)
+    if _bounds_suffice(shift, digits):
+        # Huge d: Sec. V's bounds are already ``digits`` digits wide, as on the paper's
+        # path; here they are proved for the model itself, by the signs of its Arb root
+        # function at (the outward roundings of) s = 1 and s = 2.
+        lower, upper = _outward(shift + 1, shift + 2, int(3.33 * dps) + 10)
+        name = f"{model.name} at s = 1 and s = 2 (the bounds d + 1 + lam, d + 2 + lam of Sec. V)"
+        return _signs_at(
+            model.root_function_arb, lower, upper, shift, digits, dps, 5, repr(model), name
+        )
     center = sigma(model, digits=digits + 4)
     return _sign_change(
-        model.root_function_arb, center, _shift(model), digits, dps, 5, repr(model), model.name
+        model.root_function_arb, center, shift, digits, dps, 5, repr(model), model.name
     )
 
 

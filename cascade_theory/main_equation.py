@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -44,6 +45,7 @@ __all__ = [
     "ARB_FROM",
     "ARB_GUARD",
     "FLOAT_D",
+    "MEAN_SERIES_MAX_TERMS",
     "RISING_MAX",
     "SERIES_D",
     "SERIES_MAX_TERMS",
@@ -51,6 +53,8 @@ __all__ = [
     "MainParams",
     "closed_form_extra_digits",
     "hyp2f1_arb",
+    "hyp2f1_mean_minus_one_arb",
+    "hyp2f1_mean_minus_one_mp",
     "hyp2f1_minus_one_arb",
     "hyp2f1_series_arb",
     "log10_ceil",
@@ -229,6 +233,25 @@ class MainEquation:
         q, _lam1, _lamd, b, c, z = self._constants(mpmath.mp.prec)
         R = self._gamma_ratio(s)
         return q**s * R + mpmath.hyp2f1(-s / 2, b, c, z) - 1  # Eq. (main)
+
+    def gamma_ratio_mp(self, s: mpmath.mpf) -> mpmath.mpf:
+        """``R(s)`` of Eq. (main) at the current mpmath precision (see :meth:`_gamma_ratio`).
+
+        It depends on ``(d, lam)`` only: a law of ``r`` averages ``q^s`` and the 2F1 of
+        Eq. (main), not ``R`` (:class:`~cascade_theory.collision.RandomRestitutionModel`).
+
+        Examples
+        --------
+        >>> import mpmath
+        >>> eq = MainEquation(MainParams(3, 1, 0))  # R(s) = Gamma(2) / ((s + 2)/2) in 3D, lam = 1
+        >>> print(eq.gamma_ratio_mp(mpmath.mpf(2)))
+        0.5
+        """
+        return self._gamma_ratio(mpmath.mpf(s))
+
+    def gamma_ratio_arb(self, s: flint.arb) -> flint.arb:
+        """``R(s)`` of Eq. (main) as an Arb ball (see :meth:`_arb_gamma_ratio`)."""
+        return self._arb_gamma_ratio(s)
 
     def _gamma_ratio(self, s: mpmath.mpf) -> mpmath.mpf:
         """``Gamma((s+lam+1)/2) Gamma(c) / [Gamma((s+lam+d)/2) Gamma(b)]`` of Eq. (main).
@@ -544,3 +567,95 @@ def hyp2f1_minus_one_arb(a: flint.arb, b: flint.arb, c: flint.arb, z: flint.arb)
         total += term
         term = term * (a + k) * (b + k) * z / ((c + k) * (k + 1))
     raise VerificationError("hyp2f1_minus_one_arb: the series needs more than 100000 terms")
+
+
+MEAN_SERIES_MAX_TERMS = 100000
+"""Most terms :func:`hyp2f1_mean_minus_one_mp` and :func:`hyp2f1_mean_minus_one_arb` sum."""
+
+
+def hyp2f1_mean_minus_one_mp(a, b, c, moment: Callable[[int], mpmath.mpf]) -> mpmath.mpf:
+    """``E[2F1(a, b; c; z)] - 1`` over a law of ``z`` on ``[0, 1]``, from its moments ``E[z^k]``.
+
+    The series ``sum_(k >= 1) t_k E[z^k]``, ``t_k = (a)_k (b)_k / ((c)_k k!)``, averaged
+    term by term: ``moment(k)`` is ``E[z^k]`` (in ``[0, 1]``).  For ``0 < b <= 1`` and
+    ``c > 1 + |a|`` the ratio ``|t_(k+1) / t_k| = |a + k| (b + k) / ((c + k)(k + 1))`` is
+    at most ``(k + |a|)/(c + k)``, so (``E[z^j] <= 1``)
+
+        sum_(j >= k) |t_j| E[z^j] <= |t_k| sum_(i >= 0) (k + |a|)_i / (c + k)_i
+                                   = |t_k| (c + k - 1) / (c - 1 - |a|),
+
+    Gauss's sum ``2F1(k + |a|, 1; c + k; 1)``: a bound for every law on ``[0, 1]``,
+    ``z = 1`` included (no ``1/(1 - z)`` as in :func:`hyp2f1_minus_one_arb`).  The sum
+    stops when it is below ``2^-(prec + 10)`` at the current mpmath precision.  At
+    Eq. (main)'s ``c = (d + lam)/2`` the terms fall by about ``k / c`` each: a few terms
+    at huge d, where mpmath's 2F1 no longer converges (a law of r averages Eq. (main)
+    over ``z = 1 - p^2``: :class:`~cascade_theory.collision.RandomRestitutionModel`).
+
+    Raises
+    ------
+    VerificationError
+        ``0 < b <= 1`` or ``c > 1 + |a|`` fails, or more than ``MEAN_SERIES_MAX_TERMS`` terms.
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> x = hyp2f1_mean_minus_one_mp(mpmath.mpf(-1), 1, 10, lambda k: mpmath.mpf(1) / 2)
+    >>> print(x)  # 2F1(-1, b; c; z) - 1 = -b z / c, averaged: -E[z]/10
+    -0.05
+    """
+    a, b, c = mpmath.mpf(a), mpmath.mpf(b), mpmath.mpf(c)
+    den = c - 1 - abs(a)
+    if not (0 < b <= 1 and den > 0):
+        raise VerificationError(
+            f"hyp2f1_mean_minus_one_mp: needs 0 < b <= 1 and c > 1 + |a| (a = {a}, b = {b}, "
+            f"c = {c})"
+        )
+    eps = mpmath.mpf(2) ** (-mpmath.mp.prec - 10)
+    term, total = a * b / c, mpmath.mpf(0)
+    for k in range(1, MEAN_SERIES_MAX_TERMS + 1):
+        if abs(term) * (c + k - 1) / den < eps:  # the whole tail from t_k on
+            return total
+        total += term * moment(k)
+        term = term * (a + k) * (b + k) / ((c + k) * (k + 1))
+    raise VerificationError(f"hyp2f1_mean_minus_one_mp: more than {MEAN_SERIES_MAX_TERMS} terms")
+
+
+def hyp2f1_mean_minus_one_arb(
+    a: flint.arb, b: flint.arb, c: flint.arb, moment: Callable[[int], flint.arb]
+) -> flint.arb:
+    """:func:`hyp2f1_mean_minus_one_mp` as an Arb ball, the tail bound added to its radius.
+
+    ``moment(k)`` is an Arb ball of ``E[z^k]`` for a law of ``z`` on ``[0, 1]`` (an
+    exact rational moment, or ``flint.acb.integral`` of ``z^k`` over the law); the
+    conditions ``0 < b <= 1``, ``c > 1 + |a|`` must be proved by the balls.
+
+    Raises
+    ------
+    VerificationError
+        The conditions are not proved, or more than ``MEAN_SERIES_MAX_TERMS`` terms.
+
+    Examples
+    --------
+    >>> with arb_workdps(30):  # 2F1(-1, b; c; z) - 1 = -b z / c, averaged over E[z] = 1/2
+    ...     x = hyp2f1_mean_minus_one_arb(
+    ...         flint.arb(-1), flint.arb(1), flint.arb(10), lambda k: flint.arb(1) / 2
+    ...     )
+    ...     abs(x + flint.arb(1) / 20) < flint.arb(10) ** -28
+    True
+    """
+    abs_a = abs(a).upper()
+    den = (c - 1 - abs_a).lower()
+    if not (b > 0 and b <= 1 and den > 0):
+        raise VerificationError(
+            f"hyp2f1_mean_minus_one_arb: needs 0 < b <= 1 and c > 1 + |a| (a = {a}, b = {b}, "
+            f"c = {c})"
+        )
+    eps = flint.arb(2) ** (-flint.ctx.prec - 10)
+    term, total = a * b / c, flint.arb(0)
+    for k in range(1, MEAN_SERIES_MAX_TERMS + 1):
+        bound = term.abs_upper() * (c + k - 1).upper() / den  # the whole tail from t_k on
+        if bound < eps:
+            return total + flint.arb(0, bound.abs_upper())
+        total += term * moment(k)
+        term = term * (a + k) * (b + k) / ((c + k) * (k + 1))
+    raise VerificationError(f"hyp2f1_mean_minus_one_arb: more than {MEAN_SERIES_MAX_TERMS} terms")

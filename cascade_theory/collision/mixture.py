@@ -8,11 +8,13 @@ the weighted mean of the components' root functions,
 
     G(s) = sum_k w_k G_k(s),
 
-with ``G_k`` the closed form of Eq. (main) at ``r = r_k``.  The solver sees
-only the general interface (quadrature), so this model exercises the general
-path while its answer is known in closed form; the certified enclosure uses
-the same weighted sum in Arb (:meth:`RestitutionMixture.root_function_arb`,
-the weights exact rationals).
+with ``G_k`` the closed form of Eq. (main) at ``r = r_k``, each evaluated by the one
+implementation of Eq. (main) (:class:`~cascade_theory.main_equation.MainEquation`):
+:meth:`RestitutionMixture.root_function_mp` for the solver (huge ``d`` included, where
+the 2F1 is summed with a proved tail), :meth:`RestitutionMixture.root_function_arb`
+for the certified enclosure (the weights exact rationals).  The general quadrature over
+the events stays as :meth:`~cascade_theory.collision.CollisionModel.root_function_quad`,
+the independent check the conformance battery compares it with.
 """
 
 from __future__ import annotations
@@ -24,9 +26,9 @@ import flint
 import mpmath
 import numpy as np
 
-from ..main_equation import main_root_arb
+from ..main_equation import main_equation, main_root_arb
 from ..params import ParameterError, exact
-from ..precision import to_arb
+from ..precision import to_arb, to_mpf
 from .model import CollisionModel, gas_runs, gas_view
 from .paper import PaperModel
 from .rule import alpha_np, beta_np
@@ -103,6 +105,29 @@ class RestitutionMixture(CollisionModel):
             weight = mpmath.mpf(w.numerator) / w.denominator
             total += weight * component.event_average_mp(fn)
         return total
+
+    def root_function_mp(self, s, dps: int = 30) -> mpmath.mpf:
+        """``G(s) = sum_k w_k G_k(s)`` to ``dps`` digits, each ``G_k`` Eq. (main) at ``r_k``.
+
+        Each term by :meth:`~cascade_theory.main_equation.MainEquation.mp` (which adds
+        the digits its closed form loses, and sums the 2F1 with a proved tail from
+        ``d = SERIES_D`` on): the paper's path, huge ``d`` included.  The quadrature over
+        the events (:meth:`root_function_quad`) is the independent check.
+
+        Examples
+        --------
+        >>> import mpmath
+        >>> m = RestitutionMixture(3, 1, ["0.2", "0.8"], [1, 3])
+        >>> abs(m.root_function_mp(mpmath.mpf("1.5"), 20) - m.root_function_quad("1.5", 20)) < 1e-18
+        True
+        """
+        with mpmath.workdps(dps + 5):
+            s = mpmath.mpf(s)
+            total = mpmath.mpf(0)
+            for w, component in zip(self.weights, self.components, strict=True):
+                eq = main_equation(self.d, self.lam, component.p)
+                total += to_mpf(w) * eq.mp(s, dps + 2)  # Eq. (main) at r_k
+        return +total
 
     def root_function_arb(self, s: flint.arb) -> flint.arb:
         """``G(s) = sum_k w_k G_k(s)`` in Arb, each ``G_k`` the closed form of Eq. (main).

@@ -28,6 +28,7 @@ freezes the law at one speed (the adiabatic guess of the local slope) and
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -37,6 +38,11 @@ import flint
 import mpmath
 import numpy as np
 
+from ..main_equation import (
+    hyp2f1_mean_minus_one_arb,
+    hyp2f1_mean_minus_one_mp,
+    main_equation,
+)
 from ..params import ParameterError, exact
 from ..precision import to_arb, to_mpf
 from .averages import mean_rate_weight
@@ -54,6 +60,7 @@ from .soft import (
 )
 
 __all__ = [
+    "LAW_SERIES_D",
     "AdiabaticModel",
     "BetaLaw",
     "FiniteLaw",
@@ -63,10 +70,18 @@ __all__ = [
     "UniformLaw",
     "ViscoelasticLaw",
     "ViscoelasticModel",
+    "mean_z_power",
     "restitution_model",
 ]
 
 _NAN = flint.acb(flint.arb("nan"))
+
+LAW_SERIES_D = 10**4
+"""From this d on ``E_r[2F1] - 1`` is summed over the moments ``E[z^k]`` of the law
+(:func:`~cascade_theory.main_equation.hyp2f1_mean_minus_one_mp`, a proved tail) instead of
+integrated over ``r``: mpmath's 2F1 at ``c = (d + lam)/2`` inside the quadrature takes 4 to
+12 s at d = 1e4 (15 digits) and stops converging by d = 1e6, while the series gains about
+``log10(c)`` digits a term."""
 _LAW_NEEDS = ("expect_mp", "mean_q_power_mp", "sample", "as_dict")
 
 
@@ -215,6 +230,18 @@ class UniformLaw:
             return q_lo**s
         return 2 * (q_hi ** (s + 1) - q_lo ** (s + 1)) / ((s + 1) * to_mpf(self.hi - self.lo))
 
+    def r_moment(self, j: int) -> Fraction:
+        """``E[r^j]`` exactly: ``(hi^(j+1) - lo^(j+1)) / ((j + 1)(hi - lo))``.
+
+        Examples
+        --------
+        >>> UniformLaw(0, "0.5").r_moment(2)  # (1/2)^2 / 3
+        Fraction(1, 12)
+        """
+        if self.lo == self.hi:
+            return self.lo**j
+        return (self.hi ** (j + 1) - self.lo ** (j + 1)) / ((j + 1) * (self.hi - self.lo))
+
     def expect_mp(self, g: Callable) -> mpmath.mpf:
         """``E[g(r)]`` by tanh-sinh quadrature."""
         if self.lo == self.hi:
@@ -290,6 +317,19 @@ class BetaLaw:
         log_mean = (b + s).lgamma() + (a + b).lgamma() - b.lgamma() - (a + b + s).lgamma()
         return (log_mean - s * flint.arb(2).log()).exp()
 
+    def r_moment(self, j: int) -> Fraction:
+        """``E[r^j] = prod_(i < j) (a + i) / (a + b + i)`` exactly.
+
+        Examples
+        --------
+        >>> BetaLaw(2, 3).r_moment(2)  # (2/5)(3/6)
+        Fraction(1, 5)
+        """
+        value = Fraction(1)
+        for i in range(j):
+            value *= (self.a + i) / (self.a + self.b + i)
+        return value
+
     def mean_q_power_mp(self, s) -> mpmath.mpf:
         """``E[q^s] = 2^-s 2F1(-s, a; a + b; -1)``."""
         a, b = to_mpf(self.a), to_mpf(self.b)
@@ -359,9 +399,15 @@ class RandomRestitutionModel(CollisionModel):
                 "law", law, "a UniformLaw, BetaLaw, PointLaw or a law with " + ", ".join(_LAW_NEEDS)
             )
         self.law = law
+        self._z_moments: dict[tuple[int, int], mpmath.mpf] = {}
 
     def __repr__(self) -> str:
         return f"RandomRestitutionModel(d={self.d}, lam={self.lam}, law={self.law.as_dict()})"
+
+    @property
+    def series(self) -> bool:
+        """Whether ``E_r[2F1] - 1`` is summed over the law's moments (``d >= LAW_SERIES_D``)."""
+        return self.d >= LAW_SERIES_D
 
     @property
     def extra_digits(self) -> int:
@@ -377,9 +423,34 @@ class RandomRestitutionModel(CollisionModel):
             if d == 1:  # mu = 1: alpha = q, beta = p
                 return +self.law.expect_mp(lambda r: ((1 + r) / 2) ** s + ((1 - r) / 2) ** s - 1)
             b, c = to_mpf((lam + 1) / 2), to_mpf((d + lam) / 2)
+            if self.series:  # huge d: R by Arb's gammas, E_r[2F1] - 1 over the moments E[z^k]
+                R = main_equation(d, lam, Fraction(1, 2)).gamma_ratio_mp(s)  # R has no r in it
+                F1 = hyp2f1_mean_minus_one_mp(-s / 2, b, c, self._z_moment_mp)
+                return +(self.law.mean_q_power_mp(s) * R + F1)  # Eq. (main), averaged over r
             R = mpmath.gammaprod([(s + to_mpf(lam + 1)) / 2, c], [(s + to_mpf(lam + d)) / 2, b])
             F = self.law.expect_mp(lambda r: mpmath.hyp2f1(-s / 2, b, c, 1 - ((1 - r) / 2) ** 2))
             return +(self.law.mean_q_power_mp(s) * R + F - 1)  # Eq. (main), averaged over r
+
+    def _z_moment_mp(self, k: int) -> mpmath.mpf:
+        """``E[z^k]``, ``z = 1 - p^2 = (1 + r)(3 - r)/4``, at the current mpmath precision.
+
+        Exact for a law with ``r_moment`` (uniform, Beta: :func:`mean_z_power`), else
+        the law's ``expect_mp`` of the polynomial (cached per precision).
+        """
+        if callable(getattr(self.law, "r_moment", None)):
+            return to_mpf(mean_z_power(self.law, k))
+        key = (mpmath.mp.prec, k)
+        value = self._z_moments.get(key)
+        if value is None:
+            value = self.law.expect_mp(lambda r: ((1 + r) * (3 - r) / 4) ** k)
+            self._z_moments[key] = value
+        return value
+
+    def _z_moment_arb(self, k: int) -> flint.arb:
+        """``E[z^k]`` as an Arb ball: exact, or ``expect_arb`` of the polynomial (entire)."""
+        if callable(getattr(self.law, "r_moment", None)):
+            return to_arb(mean_z_power(self.law, k))
+        return self.law.expect_arb(lambda r, analytic: ((1 + r) * (3 - r) / 4) ** k)
 
     def root_function_arb(self, s: flint.arb) -> flint.arb:
         """``G(s)`` in Arb: closed ``E[q^s]``, ``E[2F1]`` proved (Eq. (main) averaged over ``r``).
@@ -396,6 +467,10 @@ class RandomRestitutionModel(CollisionModel):
         if d == 1:
             return self._root_arb_1d(s)
         b, c = to_arb((lam + 1) / 2), to_arb((d + lam) / 2)
+        if self.series:  # huge d: the moment series with its proved tail (acb.integral is slow)
+            R = main_equation(d, lam, Fraction(1, 2)).gamma_ratio_arb(s)
+            F1 = hyp2f1_mean_minus_one_arb(-s / 2, b, c, self._z_moment_arb)
+            return law.mean_q_power_arb(s) * R + F1  # Eq. (main), averaged over r
         lam_a, d_a = to_arb(lam), to_arb(d)
         R = (
             ((s + lam_a + 1) / 2).gamma()
@@ -469,6 +544,51 @@ class RandomRestitutionModel(CollisionModel):
     def as_dict(self) -> dict:
         """Model name, ``d``, ``lam`` and the law of ``r``."""
         return {"model": self.name, "d": str(self.d), "lam": str(self.lam), "r": self.law.as_dict()}
+
+
+_Z_POWERS: list[tuple[int, ...]] = [(1,)]
+"""Integer coefficients of ``(3 + 2r - r^2)^k`` (``4^k z^k``), ``k = 0, 1, ...``, as computed."""
+
+
+def _z_power_coefficients(k: int) -> tuple[int, ...]:
+    """The coefficients of ``(3 + 2 r - r^2)^k`` in ``r``, lowest first (``4 z = 3 + 2r - r^2``)."""
+    while len(_Z_POWERS) <= k:
+        last = _Z_POWERS[-1]
+        new = [0] * (len(last) + 2)
+        for i, x in enumerate(last):
+            new[i] += 3 * x
+            new[i + 1] += 2 * x
+            new[i + 2] -= x
+        _Z_POWERS.append(tuple(new))
+    return _Z_POWERS[k]
+
+
+def mean_z_power(law: object, k: int) -> Fraction:
+    """``E[z^k]``, ``z = 1 - p^2 = (1 + r)(3 - r)/4``, exactly from the law's ``r_moment(j)``.
+
+    The moments of Eq. (main)'s argument over a law of ``r``
+    (:func:`~cascade_theory.main_equation.hyp2f1_mean_minus_one_mp` sums ``E_r[2F1]``
+    from them at huge d): ``z^k`` is a polynomial of degree ``2k`` in ``r``.
+
+    Examples
+    --------
+    >>> mean_z_power(UniformLaw("0.5", "0.5"), 1)  # a point mass: z = 1 - (1/4)^2
+    Fraction(15, 16)
+    >>> mean_z_power(UniformLaw(0, 1), 1)  # E[(3 + 2r - r^2)/4] = (3 + 1 - 1/3)/4
+    Fraction(11, 12)
+    """
+    if type(law).__hash__ is None:  # an unhashable law: not cached
+        return _mean_z_power(law, k)
+    return _mean_z_power_cached(law, k)
+
+
+def _mean_z_power(law: object, k: int) -> Fraction:
+    coefficients = _z_power_coefficients(k)
+    total = sum(x * law.r_moment(j) for j, x in enumerate(coefficients) if x)
+    return Fraction(total) / 4**k
+
+
+_mean_z_power_cached = functools.lru_cache(maxsize=4096)(_mean_z_power)
 
 
 def _hyp_integrand(s: flint.arb, b: flint.arb, c: flint.arb) -> Callable:
