@@ -84,7 +84,8 @@ def register_law(name: str, factory: Callable) -> None:
     spelling it was read from), ``as_dict()``, and what that model asks of its
     law (for :class:`~cascade_theory.collision.RandomRestitutionModel`:
     ``expect_mp``, ``mean_q_power_mp``, ``sample``, ``p_min``, and
-    ``expect_arb``/``mean_q_power_arb`` for a certificate).
+    ``expect_arb``/``mean_q_power_arb`` for a certificate; optionally ``r_moment(j)``,
+    the exact ``E[r^j]``, for exact moments at huge d).
 
     Raises
     ------

@@ -13,7 +13,13 @@ the closed form of Eq. (main) (Euler's integral), hence
 * ``Beta(a, b)``: ``E[q^s] = 2^-s 2F1(-s, a; a + b; -1)`` (Euler's integral again);
 
 the second is a one-dimensional integral over ``r`` (mpmath tanh-sinh for the
-value, ``flint.acb.integral`` for the proof).  Laws: :class:`UniformLaw`,
+value, ``flint.acb.integral`` for the proof).  From ``d = LAW_SERIES_D`` on the 2F1's
+series is averaged term by term instead: ``E_r[2F1] - 1 = sum_k t_k E[z^k]``,
+``z = 1 - p^2``, with a proved tail bound valid for every law on ``[0, 1]``
+(:func:`~cascade_theory.main_equation.hyp2f1_mean_minus_one_mp`); the moments are exact
+for a law with ``r_moment(j) = E[r^j]`` (uniform, Beta: :func:`mean_z_power`) and the
+law's ``expect_mp``/``expect_arb`` of the polynomial otherwise, so huge ``d``
+(``1e17``, ``1e400``) takes milliseconds.  Laws: :class:`UniformLaw`,
 :class:`BetaLaw`, :class:`PointLaw`; the finite law :class:`FiniteLaw` is the model
 :class:`~cascade_theory.collision.RestitutionMixture`.
 :func:`~cascade_theory.collision.parse_restitution` reads ``"uniform:LO:HI"``,
@@ -416,7 +422,18 @@ class RandomRestitutionModel(CollisionModel):
         return closed_form_extra_digits(self.d, p_min) + 2
 
     def root_function_mp(self, s, dps: int = 30) -> mpmath.mpf:
-        """``G(s)``: ``E[q^s]`` closed, ``E[2F1]`` by quadrature over ``r`` (Eq. (main))."""
+        """``G(s)``: ``E[q^s]`` closed, ``E[2F1]`` by quadrature over ``r`` (Eq. (main)).
+
+        From ``d = LAW_SERIES_D`` on, ``E[2F1] - 1`` over the law's moments of ``z`` with
+        a proved tail and ``R(s)`` by :class:`~cascade_theory.main_equation.MainEquation`.
+
+        Examples
+        --------
+        >>> import mpmath
+        >>> m = RandomRestitutionModel(10**17, 1, UniformLaw("0.6", "0.95"))
+        >>> m.series, float(m.root_function_mp(1, 15)) > 0 > float(m.root_function_mp(2, 15))
+        (True, True)
+        """
         d, lam = self.d, self.lam
         with mpmath.workdps(dps + self.extra_digits):
             s = mpmath.mpf(s)
@@ -461,7 +478,9 @@ class RandomRestitutionModel(CollisionModel):
         Beta laws: :func:`_beta_mean_hyp` (endpoint pieces by the mean-value
         theorem, the rest by ``acb.integral``).  A ball that Arb cannot make finite
         (``(d - 1 + s)/2`` an integer, where the connection formula has poles) is
-        returned as it is; the sign-change proof then fails rather than lies.
+        returned as it is; the sign-change proof then fails rather than lies.  From
+        ``d = LAW_SERIES_D`` on: the moment series with its proved tail
+        (:func:`~cascade_theory.main_equation.hyp2f1_mean_minus_one_arb`).
         """
         d, lam, law = self.d, self.lam, self.law
         if d == 1:
