@@ -122,7 +122,7 @@ def test_sigma_at_1e400_against_the_asymptotics(spec):
     assert abs(s_of(sigma, D400, 420) - asymptotic_s(D400, 1, spec)) < 1e-18
 
 
-@pytest.mark.parametrize("d", [D17, D400])
+@pytest.mark.parametrize("d", [D17, D400], ids=["1e17", "1e400"])
 def test_uniform_law_is_the_average_of_the_papers_root_function(d):
     model = model_of(d, "uniform:3/5:19/20")
     nodes = gauss_legendre_nodes("0.6", "0.95")
@@ -136,7 +136,7 @@ def test_uniform_law_is_the_average_of_the_papers_root_function(d):
         assert abs(model.root_function_mp(s, 40) - paper) < 1e-28 * abs(paper)
 
 
-@pytest.mark.parametrize("d", [D17, D400])
+@pytest.mark.parametrize("d", [D17, D400], ids=["1e17", "1e400"])
 @pytest.mark.parametrize("spec", LAWS)
 def test_enclosure_is_the_bounds_where_they_give_the_digits(d, spec):
     enc = ct.sigma_enclosure(model_of(d, spec), digits=15)
