@@ -968,8 +968,8 @@ CALIBRATION_MODELS = {
         "enclosure": [(2, 15), (2, 60), (2, 400), (3, 15), (3, 60)],
     },
     "mixture": {
-        "sigma": [(1, 15), (1, 60), (2, 15), (2, 30), (2, 120), (3, 15), (3, 60)],
-        "enclosure": [(1, 15), (2, 15), (2, 60), (2, 120), (3, 15)],
+        "sigma": [(1, 15), (1, 60), (2, 15), (2, 30), (2, 120), (2, 400), (3, 15), (3, 60)],
+        "enclosure": [(1, 15), (2, 15), (2, 60), (2, 120), (2, 400), (3, 15)],
     },
     "uniform": {"sigma": [(1, d) for d in _QUAD], "enclosure": [(1, d) for d in _QUAD]},
     "beta": {"sigma": [(1, d) for d in _QUAD], "enclosure": [(1, d) for d in _QUAD]},

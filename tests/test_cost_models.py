@@ -190,14 +190,22 @@ def test_the_data_file_records_how_it_was_measured():
 
 
 # -------------------------------------------------------- the CLI refuses ----
-@pytest.mark.parametrize("r", ["beta:2:3", "uniform:0:0.5", "values:0.2,0.8:weights:1,3"])
-def test_sigma_of_a_random_r_is_refused_before_any_work(r):
-    # predicted about a second against a budget of 0.02 s; the old prediction (sigma(3, 1, 0)'s
-    # law, ~2 ms) let it run for seconds and exit 0
+@pytest.mark.parametrize(
+    ("r", "digits", "budget"),
+    [
+        ("beta:2:3", "15", "0.02"),
+        ("uniform:0:0.5", "15", "0.02"),
+        # a finite law is a sum of Eq. (main) since issue 25 (ms): 3000 digits, ~0.1 s
+        ("values:0.2,0.8:weights:1,3", "3000", "0.001"),
+    ],
+)
+def test_sigma_of_a_random_r_is_refused_before_any_work(r, digits, budget):
+    # predicted 50-100 times the budget; the old prediction (sigma(3, 1, 0)'s law, ~2 ms)
+    # let a random-r sigma run for seconds and exit 0
     out, seconds = run(
-        "sigma", "--d", "3", "--lam", "1", "--r", r, "--digits", "15", "--max-seconds", "0.02"
+        "sigma", "--d", "3", "--lam", "1", "--r", r, "--digits", digits, "--max-seconds", budget
     )
-    assert_refused(out, seconds, "sigma of ", "15 digits", "cheaper:")
+    assert_refused(out, seconds, "sigma of ", f"{digits} digits", "cheaper:")
 
 
 def test_sigma_of_a_uniform_law_at_400_digits_is_refused():
