@@ -31,8 +31,10 @@ from .collision import (
     restitution_model,
 )
 from .collision.species import SpeciesMixture
-from .cutoff import a_n, dphi, g, h, one_minus_phi, phi
-from .exponent import (
+from .cooling.cutoff import a_n, dphi, g, h, one_minus_phi, phi
+from .core.params import InexactInputWarning, ParameterError, Params
+from .core.precision import VerificationError
+from .driven.exponent import (
     Enclosure,
     quasi_elastic_kappa,
     root_function,
@@ -43,9 +45,7 @@ from .exponent import (
     sigma_quasi_elastic,
     sigma_species_certified,
 )
-from .params import InexactInputWarning, ParameterError, Params
-from .precision import VerificationError
-from .tables import model_table, sigma_table
+from .outputs.tables import model_table, sigma_table
 
 __all__ = [
     "AngleModel",
@@ -84,3 +84,34 @@ __all__ = [
     "sigma_species_certified",
     "sigma_table",
 ]
+
+# The modules that ``import cascade_theory`` used to load at the top level, now in folders
+# by physics (core, collision, driven, cooling, outputs, cost, cli).  ``ct.exponent`` and
+# ``from cascade_theory import exponent`` still work, with a DeprecationWarning.
+_MOVED = {
+    "atomic": "core.atomic",
+    "float_start": "core.float_start",
+    "params": "core.params",
+    "precision": "core.precision",
+    "main_equation": "collision.main_equation",
+    "exponent": "driven.exponent",
+    "sweep": "driven.sweep",
+    "cutoff": "cooling.cutoff",
+    "tables": "outputs.tables",
+}
+
+
+def __getattr__(name: str):
+    """The old top-level module names, with a DeprecationWarning naming the new home."""
+    if name in _MOVED:
+        import importlib
+        import warnings
+
+        new = f"{__name__}.{_MOVED[name]}"
+        warnings.warn(
+            f"{__name__}.{name} moved to {new}; import it from there",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return importlib.import_module(new)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

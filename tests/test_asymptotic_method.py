@@ -12,14 +12,14 @@ import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from cascade_theory.asymptotics import (
+from cascade_theory.cooling.asymptotics import (
     SADDLE_MIN_CURVATURE,
     a_n_asymptotic,
     one_minus_phi_asymptotic,
     phi_asymptotic,
 )
-from cascade_theory.cutoff import one_minus_phi
-from cascade_theory.params import ParameterError
+from cascade_theory.cooling.cutoff import one_minus_phi
+from cascade_theory.core.params import ParameterError
 
 # (k, lam, 1 - phi(2^-k)): cutoff.one_minus_phi(f"2^-{k}", lam, digits=16), the exact series
 EXACT = [
@@ -72,7 +72,7 @@ def test_saddle_bound_ten_times_smaller_fails_somewhere(errors):
 
 def test_first_order_only_would_fail_the_bound(monkeypatch):
     # mutation: Laplace's method without its second-order term c2 must break the bound
-    import cascade_theory.asymptotics as asym
+    import cascade_theory.cooling.asymptotics as asym
 
     first_order = asym._laplace_corrections
 

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from cascade_theory.asymptotics import (
+from cascade_theory.cooling.asymptotics import (
     g_asymptotic,
     g_constants,
     lam0_tail_exponent,
@@ -15,8 +15,8 @@ from cascade_theory.asymptotics import (
     tail_ratio,
     x_at_level,
 )
-from cascade_theory.cutoff import g, one_minus_phi, phi
-from cascade_theory.params import ParameterError
+from cascade_theory.cooling.cutoff import g, one_minus_phi, phi
+from cascade_theory.core.params import ParameterError
 
 
 def test_g_constants_for_hard_spheres():

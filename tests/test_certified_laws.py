@@ -29,9 +29,9 @@ from cascade_theory.collision import (
     restitution_model,
 )
 from cascade_theory.collision.restitution import FiniteLaw
-from cascade_theory.exponent import sigma_enclosure
-from cascade_theory.params import ParameterError
-from cascade_theory.precision import arb_workdps
+from cascade_theory.core.params import ParameterError
+from cascade_theory.core.precision import arb_workdps
+from cascade_theory.driven.exponent import sigma_enclosure
 
 
 def g_at_r(s, d, lam, r):

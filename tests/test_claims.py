@@ -7,7 +7,7 @@ import pytest
 import cascade_theory.claims
 from cascade_theory.claims import STATUSES, claim, claim_ids, printed_value_status
 from cascade_theory.claims.base import SECTIONS, LedgerError
-from cascade_theory.symbolic import derivation_ids
+from cascade_theory.driven.symbolic import derivation_ids
 
 
 def test_printed_value_rounding_rule():

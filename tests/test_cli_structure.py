@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from cascade_theory import bench, cli
+from cascade_theory.cli import app as cli
+from cascade_theory.cost import bench
 
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "cascade_theory"

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from cascade_theory.atomic import strict_json, write_atomic
-from cascade_theory.sweep import parse_exact
+from cascade_theory.core.atomic import strict_json, write_atomic
+from cascade_theory.driven.sweep import parse_exact
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -144,7 +144,7 @@ def test_atomic_writer_follows_the_umask(tmp_path, mask):
 def test_cli_table_out_follows_the_umask(tmp_path):
     target = tmp_path / "t.csv"
     script = (
-        "import os, sys; os.umask(0o022); from cascade_theory.cli import main; "
+        "import os, sys; os.umask(0o022); from cascade_theory.cli.app import main; "
         f"sys.exit(main(['table', '--d', '2', '--lam', '1', '--r', '0', '--digits', '6', "
         f"'--format', 'csv', '--workers', '1', '--out', {str(target)!r}]))"
     )
@@ -291,8 +291,8 @@ def test_phi_in_two_dimensions_and_its_limits():
     # the exact series' unchanged, and more digits than the solver carries are refused.
     import mpmath
 
-    from cascade_theory.cutoff import phi
-    from cascade_theory.cutoff_d import phi_d
+    from cascade_theory.cooling.cutoff import phi
+    from cascade_theory.cooling.cutoff_d import phi_d
 
     out = run("phi", "--d", "2", "--lam", "1", "--r", "0", "--x", "0.5", "--json")
     assert out.returncode == 0, out.stderr

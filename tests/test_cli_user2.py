@@ -68,7 +68,7 @@ rates = [0.1, 0.03, 0.01]
 # The wrapper: install one trigger that sends SIGINT to this process, then run the CLI.
 WRAPPER = """
 import contextlib, os, signal, sys
-import cascade_theory.cli as cli
+import cascade_theory.cli.app as cli
 from cascade_theory.sim import bins, gas, run
 
 def sigint():
@@ -275,7 +275,7 @@ def test_simulation_figure_as_svg(tmp_path):
 
 
 def test_write_result_writes_the_figure_as_svg(tmp_path):
-    from cascade_theory.params import ParameterError
+    from cascade_theory.core.params import ParameterError
     from cascade_theory.sim.report import write_result
     from cascade_theory.sim.run import simulate
     from cascade_theory.sim.scene import scene_from_dict

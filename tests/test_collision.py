@@ -23,9 +23,9 @@ from cascade_theory.collision import (
     post_collision,
     stretching_expressions,
 )
-from cascade_theory.exponent import Equation
-from cascade_theory.params import Params
-from cascade_theory.precision import arb_workdps, to_arb
+from cascade_theory.core.params import Params
+from cascade_theory.core.precision import arb_workdps, to_arb
+from cascade_theory.driven.exponent import Equation
 
 unit = st.floats(0, 1, allow_nan=False)
 

@@ -1,6 +1,7 @@
 """The freely cooling linear cascade in d = 2, 3 collapses onto phi_d of cutoff_d (issue 15 item 1).
 
-References: phi_d is the verified solution of the cut-off equation (cascade_theory.cutoff_d, an
+References: phi_d is the verified solution of the cut-off equation
+(cascade_theory.cooling.cutoff_d, an
 independent method: Chebyshev collocation, checked by its residual); Haff's law in phi_d's
 normalisation is V^-lam = c lam (t + t0) with c lam = 2^-lam <mu^(lam/2)> (cutoff_d docstring),
 <mu^(lam/2)> = 1/2 for 3D hard spheres and 2/pi for 2D (Eq. (g): Beta(1/2, (d-1)/2) moments).
@@ -13,7 +14,7 @@ import math
 import pytest
 
 from cascade_theory.claims.sec8_outlook import COOLING_RUNS
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
 from cascade_theory.sim import cascade
 from cascade_theory.sim.scene import load_scene, scene_from_dict
 

@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from cascade_theory.cost import (
+from cascade_theory.core.params import ParameterError
+from cascade_theory.cost.prediction import (
     CostModel,
     LogLogTable,
     PowerLaw,
@@ -15,7 +16,6 @@ from cascade_theory.cost import (
     load_model,
     predict_seconds,
 )
-from cascade_theory.params import ParameterError
 
 
 @pytest.mark.machine

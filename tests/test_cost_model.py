@@ -14,7 +14,8 @@ import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from cascade_theory.cost import (
+from cascade_theory.core.params import MAX_DIGITS, ParameterError
+from cascade_theory.cost.prediction import (
     AffineLaw,
     TermLaw,
     cascade_work,
@@ -26,7 +27,6 @@ from cascade_theory.cost import (
     load_model,
     predict_seconds,
 )
-from cascade_theory.params import MAX_DIGITS, ParameterError
 from cascade_theory.sim.scene import load_scene
 
 

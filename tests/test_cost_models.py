@@ -20,15 +20,16 @@ from pathlib import Path
 
 import pytest
 
-from cascade_theory import cost
-from cascade_theory.bench import _model_cases
 from cascade_theory.collision import CostHint, PaperModel, RandomRestitutionModel, UniformLaw
 from cascade_theory.collision.restitution import (
     AdiabaticModel,
     ViscoelasticLaw,
     ViscoelasticModel,
 )
-from cascade_theory.cost import (
+from cascade_theory.core.params import ParameterError
+from cascade_theory.cost import prediction as cost
+from cascade_theory.cost.bench import _model_cases
+from cascade_theory.cost.prediction import (
     CALIBRATION_MODELS,
     MODELS_COMMAND,
     TermLaw,
@@ -38,7 +39,6 @@ from cascade_theory.cost import (
     load_model,
     predict_seconds,
 )
-from cascade_theory.params import ParameterError
 
 ROOT = Path(__file__).resolve().parent.parent
 

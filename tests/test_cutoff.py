@@ -5,7 +5,7 @@ import pytest
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from cascade_theory.cutoff import (
+from cascade_theory.cooling.cutoff import (
     a_n,
     cutoff_series,
     dphi,
@@ -16,8 +16,8 @@ from cascade_theory.cutoff import (
     phi,
     qq_infinity,
 )
-from cascade_theory.params import ParameterError
-from cascade_theory.precision import to_mpf
+from cascade_theory.core.params import ParameterError
+from cascade_theory.core.precision import to_mpf
 
 LAMS = [Fraction(1), Fraction(1, 2), Fraction(1, 4)]
 

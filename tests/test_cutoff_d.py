@@ -1,4 +1,4 @@
-"""The cut-off scaling function phi_d in d = 1, 2, 3 (cascade_theory.cutoff_d)."""
+"""The cut-off scaling function phi_d in d = 1, 2, 3 (cascade_theory.cooling.cutoff_d)."""
 
 import dataclasses
 import math
@@ -10,10 +10,10 @@ import sympy
 from hypothesis import example, given
 from hypothesis import strategies as st
 
-from cascade_theory import cutoff_d as cd
-from cascade_theory.cutoff import a_n, one_minus_phi, phi
-from cascade_theory.exponent import sigma
-from cascade_theory.params import ParameterError
+from cascade_theory.cooling import cutoff_d as cd
+from cascade_theory.cooling.cutoff import a_n, one_minus_phi, phi
+from cascade_theory.core.params import ParameterError
+from cascade_theory.driven.exponent import sigma
 
 
 # ------------------------------------------------------------- derivation ----

@@ -10,8 +10,8 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from cascade_theory import cutoff_d as cd
-from cascade_theory.params import ParameterError, Params
+from cascade_theory.cooling import cutoff_d as cd
+from cascade_theory.core.params import ParameterError, Params
 
 # lam x r grid of the acceptance (d = 2, 3); the solutions are cached by solve_cutoff_d
 GRID_LAM = ("1/4", "1/2", "3/4", "1")

@@ -3,8 +3,8 @@ from pathlib import Path
 
 import pytest
 
-from cascade_theory.apidoc import api_markdown
 from cascade_theory.claims import ledger_markdown
+from cascade_theory.outputs.apidoc import api_markdown
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
 

@@ -4,7 +4,7 @@ from dataclasses import dataclass
 
 import pytest
 
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
 from cascade_theory.sim import effects
 from cascade_theory.sim.effects import EFFECTS, Effect, Injection, SwitchOff, build_effects
 from cascade_theory.sim.scene import scene_from_dict

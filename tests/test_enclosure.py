@@ -5,15 +5,15 @@ import mpmath
 import pytest
 
 from cascade_theory import Enclosure, sigma, sigma_certified_digits, sigma_enclosure
-from cascade_theory.exponent import Equation
-from cascade_theory.params import Params
-from cascade_theory.precision import (
+from cascade_theory.core.params import Params
+from cascade_theory.core.precision import (
     arb_workdps,
     decimal_nearest,
     decimal_outward,
     mpf_fraction,
     to_arb,
 )
+from cascade_theory.driven.exponent import Equation
 
 
 @pytest.mark.parametrize(

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from cascade_theory.collision import CollisionModel, PaperModel, post_collision
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
 from cascade_theory.sim.gas import GasState, apply_rule, run_gas_until
 from cascade_theory.sim.run import ENGINES, engine, finish, simulate
 from cascade_theory.sim.scene import scene_from_dict

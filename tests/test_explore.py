@@ -4,9 +4,9 @@ import mpmath
 import numpy as np
 import pytest
 
-from cascade_theory.explore import Explorer, sigma_fast
-from cascade_theory.exponent import quasi_elastic_kappa, sigma
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
+from cascade_theory.driven.exponent import quasi_elastic_kappa, sigma
+from cascade_theory.outputs.explore import Explorer, sigma_fast
 
 
 @pytest.fixture(scope="module")
@@ -69,7 +69,7 @@ def test_sigma_fast_agrees_with_sigma():
 # -- the model view: binary mixtures (issue 14) --------------------------------------------------
 @pytest.fixture(scope="module")
 def mixture_explorer():
-    from cascade_theory.explore import MixtureExplorer
+    from cascade_theory.outputs.explore import MixtureExplorer
 
     return MixtureExplorer(3, 1, 0.5, mass_ratio=10, x1=0.5, n=7)
 
@@ -106,7 +106,7 @@ def test_mixture_view_point_and_readout(mixture_explorer):
 
 
 def test_mixture_view_refusals_and_save(mixture_explorer, tmp_path):
-    from cascade_theory.explore import MixtureExplorer
+    from cascade_theory.outputs.explore import MixtureExplorer
 
     with pytest.raises(ParameterError, match="mass_ratio = 1000"):
         MixtureExplorer(3, 1, 0.5, mass_ratio=1000, n=3)
@@ -118,7 +118,7 @@ def test_mixture_view_refusals_and_save(mixture_explorer, tmp_path):
 def test_mixture_widget_sliders_drive_the_panels():
     pytest.importorskip("ipywidgets")
     from cascade_theory.collision.species import SpeciesMixture
-    from cascade_theory.explore_widgets import MixtureWidgetExplorer
+    from cascade_theory.outputs.explore_widgets import MixtureWidgetExplorer
 
     ex = MixtureWidgetExplorer(2, 0, 0, mass_ratio=1, x1=0.5, n=3)
     # equal masses: Eq. (main), Sec. V prints sigma = 3.19520 for d = 2, lam = 0, r = 0

@@ -15,8 +15,8 @@ from cascade_theory import (
     sigma_bounds,
     sigma_enclosure,
 )
-from cascade_theory.exponent import root_function_quad
-from cascade_theory.precision import to_mpf
+from cascade_theory.core.precision import to_mpf
+from cascade_theory.driven.exponent import root_function_quad
 
 
 def g_elementary_3d_hard_spheres(s, p):
@@ -292,8 +292,8 @@ def test_sigma_vectorised_validates_every_point():
 def test_arb_gamma_ratio_against_mpmath_gammaprod(d, lam):
     """Eq. (main)'s gamma ratio in Arb (a rising factorial for odd d up to 513, two gammas
     beyond and for even d) against mpmath's gammaprod, an independent implementation."""
-    from cascade_theory.exponent import Equation
-    from cascade_theory.params import Params
+    from cascade_theory.core.params import Params
+    from cascade_theory.driven.exponent import Equation
 
     eq = Equation(Params(Fraction(d), lam, Fraction(0)))
     s = mpmath.mpf("1.4142135623730950488016887242097")

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from cascade_theory.float_start import DEGENERATE_GAP, bracket_root, hyp2f1_near_one
+from cascade_theory.core.float_start import DEGENERATE_GAP, bracket_root, hyp2f1_near_one
 
 
 def _mp_2f1(a: float, b: float, c: float, w: float) -> float:
@@ -137,8 +137,8 @@ def test_float_root_matches_the_mpmath_root(d, lam, r):
     """The double-precision start: root and slope of G against sigma (30 digits) and a
     40-digit central difference of G (mpmath), independent of the float code."""
     from cascade_theory import sigma
-    from cascade_theory.exponent import Equation
-    from cascade_theory.params import Params, exact
+    from cascade_theory.core.params import Params, exact
+    from cascade_theory.driven.exponent import Equation
 
     P = Params(exact(d, "d"), exact(lam, "lam"), exact(r, "r"))
     eq = Equation(P)

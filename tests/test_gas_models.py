@@ -29,7 +29,7 @@ from cascade_theory.collision import (
     mean_mu_power,
 )
 from cascade_theory.collision.species import SpeciesMixture
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
 from cascade_theory.sim.gas import GasState, run_gas_until
 from cascade_theory.sim.run import simulate
 from cascade_theory.sim.scene import scene_from_dict

@@ -4,7 +4,8 @@ References: the gas's pair rate (1/N) <|g.n|^lam> (sim/gas.py docstring) with <|
 <mu^(lam/2)> = 2/pi for 2D hard spheres and 1/2 in 3D (Eq. (g): Beta(1/2, (d-1)/2) moments,
 closed form Gamma((lam+1)/2) Gamma(d/2) / (Gamma(1/2) Gamma((d+lam)/2))); a particle of speed v
 against a bulk at rest then survives without a collision with probability exp(-rate t) (Poisson
-clock, closed form); phi_d is the verified solution of cascade_theory.cutoff_d (an independent
+clock, closed form); phi_d is the verified solution of cascade_theory.cooling.cutoff_d
+(an independent
 method: collocation checked by its residual); Haff's law in phi_d's normalisation is
 V^-lam = 2^-lam <mu^(lam/2)> t (docs/cooling.md, Eq. (Vhaff)).
 """
@@ -21,8 +22,8 @@ from hypothesis import example, given
 from hypothesis import strategies as st
 
 from cascade_theory.claims.sec8_outlook import HCS_EVIDENCE, gas_switchoff_claim
-from cascade_theory.cutoff_d import solve_cutoff_d
-from cascade_theory.params import ParameterError
+from cascade_theory.cooling.cutoff_d import solve_cutoff_d
+from cascade_theory.core.params import ParameterError
 from cascade_theory.sim import switchoff
 from cascade_theory.sim.crossover import run as run_crossover
 from cascade_theory.sim.gas import GasState, run_gas_until

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from cascade_theory.collision import PaperModel
 from cascade_theory.collision.averages import mean_mu_power_mp
 from cascade_theory.collision.impact import impact_average_mp
-from cascade_theory.precision import VerificationError
+from cascade_theory.core.precision import VerificationError
 
 
 @given(st.sampled_from([2, 3, 5]), st.fractions(0, 3, max_denominator=8))

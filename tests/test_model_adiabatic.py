@@ -9,7 +9,7 @@ import pytest
 
 from cascade_theory import sigma
 from cascade_theory.collision.restitution import AdiabaticModel, ViscoelasticLaw
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
 from tests.laws import ConstantLaw
 
 

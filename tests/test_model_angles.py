@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 
 from cascade_theory import sigma
 from cascade_theory.collision import AngleModel, FunctionAngleLaw, PowerAngleLaw
-from cascade_theory.exponent import sigma_enclosure
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
+from cascade_theory.driven.exponent import sigma_enclosure
 
 ONE = FunctionAngleLaw(lambda mu: 1, lambda mu: np.ones_like(mu), 1.0, "1")
 

@@ -10,9 +10,9 @@ from hypothesis import strategies as st
 
 from cascade_theory import ParameterError, root_function, sigma, sigma_enclosure
 from cascade_theory.collision import CollisionModel, PaperModel, RestitutionMixture
-from cascade_theory.exponent import Equation, root_function_quad
-from cascade_theory.params import Params
-from cascade_theory.precision import to_mpf
+from cascade_theory.core.params import Params
+from cascade_theory.core.precision import to_mpf
+from cascade_theory.driven.exponent import Equation, root_function_quad
 
 
 class QuadratureOnlyPaper(CollisionModel):

@@ -20,8 +20,8 @@ from cascade_theory.collision import (
     parse_restitution,
     restitution_model,
 )
-from cascade_theory.exponent import quasi_elastic_kappa, sigma_enclosure
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
+from cascade_theory.driven.exponent import quasi_elastic_kappa, sigma_enclosure
 
 
 @pytest.mark.parametrize(("d", "lam", "r"), [(3, 1, 0), (2, 0, "0.5"), ("2.5", "0.5", "0.9")])

@@ -6,7 +6,7 @@ import pytest
 
 from cascade_theory import sigma
 from cascade_theory.collision import AngleModel, PaperModel, RandomRestitutionModel
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
 from cascade_theory.sim.cascade import run_cascade
 from cascade_theory.sim.scene import scene_from_dict
 

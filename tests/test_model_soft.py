@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from cascade_theory import sigma
 from cascade_theory.collision import PaperModel, SoftPotentialModel
 from cascade_theory.collision.soft import grazing_limit_sigma
-from cascade_theory.exponent import sigma_enclosure
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
+from cascade_theory.driven.exponent import sigma_enclosure
 
 
 def digits_of(x, n=30):

@@ -19,8 +19,8 @@ from cascade_theory.collision.species import (
     SpeciesMixture,
     species_stretching_expressions,
 )
-from cascade_theory.mixture_table import binary_mixture_table, render_binary_table
-from cascade_theory.precision import arb_workdps
+from cascade_theory.core.precision import arb_workdps
+from cascade_theory.outputs.mixture_table import binary_mixture_table, render_binary_table
 from cascade_theory.sim.cascade import mixture_cascade
 
 TABLES = Path(__file__).resolve().parent.parent / "tables"

@@ -23,7 +23,7 @@ import pytest
 
 import cascade_theory as ct
 from cascade_theory.collision import RandomRestitutionModel
-from cascade_theory.main_equation import main_equation
+from cascade_theory.collision.main_equation import main_equation
 from tests.test_cli_models import gauss_legendre_nodes
 from tests.test_toy_model import RampLaw
 

@@ -8,10 +8,11 @@ import flint
 import mpmath
 import pytest
 
-from cascade_theory import ParameterError, Params, main_equation, sigma, sigma_enclosure
-from cascade_theory import exponent as ex
-from cascade_theory.exponent import root_function, root_function_quad
-from cascade_theory.precision import VerificationError
+from cascade_theory import ParameterError, Params, sigma, sigma_enclosure
+from cascade_theory.collision import main_equation
+from cascade_theory.core.precision import VerificationError
+from cascade_theory.driven import exponent as ex
+from cascade_theory.driven.exponent import root_function, root_function_quad
 
 GRID = list(itertools.product(("1.5", "2", "3", "10"), ("0", "0.5", "1"), ("0", "0.5", "0.999")))
 

@@ -12,13 +12,13 @@ import mpmath
 import numpy as np
 import pytest
 
-from cascade_theory import notebook as nb
 from cascade_theory.claims import Claim, Status, Verdict
 from cascade_theory.claims.base import Ledger
-from cascade_theory.exponent import sigma, sigma_enclosure
-from cascade_theory.params import ParameterError
-from cascade_theory.sweep import grid_points, sweep_sigma
-from cascade_theory.tables import Table, kappa_table, render, sigma_table
+from cascade_theory.core.params import ParameterError
+from cascade_theory.driven.exponent import sigma, sigma_enclosure
+from cascade_theory.driven.sweep import grid_points, sweep_sigma
+from cascade_theory.outputs import notebook as nb
+from cascade_theory.outputs.tables import Table, kappa_table, render, sigma_table
 
 pd = pytest.importorskip("pandas")
 
@@ -351,7 +351,7 @@ def test_sim_result_to_pandas(sim):
 @pytest.fixture(scope="module")
 def widget():
     pytest.importorskip("ipywidgets")
-    from cascade_theory.explore_widgets import WidgetExplorer
+    from cascade_theory.outputs.explore_widgets import WidgetExplorer
 
     return WidgetExplorer(3, 1, 0.5)
 
@@ -382,7 +382,7 @@ def test_widget_point_and_band(widget):
 
 def test_widget_refuses_out_of_range():
     pytest.importorskip("ipywidgets")
-    from cascade_theory.explore_widgets import WidgetExplorer
+    from cascade_theory.outputs.explore_widgets import WidgetExplorer
 
     with pytest.raises(ParameterError, match="r = 1"):
         WidgetExplorer(3, 1, 1)
@@ -391,8 +391,9 @@ def test_widget_refuses_out_of_range():
 # ------------------------------------------------------------ optional deps ----
 def test_core_import_never_loads_pandas_or_ipywidgets():
     code = (
-        "import sys, cascade_theory, cascade_theory.notebook, cascade_theory.tables, "
-        "cascade_theory.claims, cascade_theory.explore_widgets\n"
+        "import sys, cascade_theory, cascade_theory.outputs.notebook, "
+        "cascade_theory.outputs.tables, "
+        "cascade_theory.claims, cascade_theory.outputs.explore_widgets\n"
         "bad = [m for m in ('pandas', 'ipywidgets') if m in sys.modules]\n"
         "assert not bad, bad"
     )

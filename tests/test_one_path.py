@@ -18,14 +18,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import cascade_theory as ct
-from cascade_theory import exponent as ex
 from cascade_theory import sigma_species_certified
 from cascade_theory.collision import AngleModel, PowerAngleLaw, SoftPotentialModel
-from cascade_theory.collision.species import (
-    SpeciesMixture,
-    perron_root_bounds_arb,
-)
-from cascade_theory.main_equation import (
+from cascade_theory.collision.main_equation import (
     MainParams,
     hyp2f1_arb,
     hyp2f1_minus_one_arb,
@@ -33,7 +28,12 @@ from cascade_theory.main_equation import (
     main_root_arb,
     main_root_mp,
 )
-from cascade_theory.precision import VerificationError, arb_workdps
+from cascade_theory.collision.species import (
+    SpeciesMixture,
+    perron_root_bounds_arb,
+)
+from cascade_theory.core.precision import VerificationError, arb_workdps
+from cascade_theory.driven import exponent as ex
 
 
 def fr(x: object) -> mpmath.mpf:

@@ -4,8 +4,8 @@ import flint
 import mpmath
 import pytest
 
-from cascade_theory.exponent import SERIES_D, hyp2f1_minus_one_arb, sigma, sigma_enclosure
-from cascade_theory.precision import VerificationError, arb_workdps
+from cascade_theory.core.precision import VerificationError, arb_workdps
+from cascade_theory.driven.exponent import SERIES_D, hyp2f1_minus_one_arb, sigma, sigma_enclosure
 
 
 @pytest.mark.parametrize(

@@ -12,7 +12,13 @@ import flint
 import mpmath
 import pytest
 
-from cascade_theory.sweep import grid_points, run_tasks, sigma_task, sigma_task_cost, sweep_sigma
+from cascade_theory.driven.sweep import (
+    grid_points,
+    run_tasks,
+    sigma_task,
+    sigma_task_cost,
+    sweep_sigma,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -74,7 +80,7 @@ def test_sigma_cost_marks_exactly_the_points_where_mpmath_evaluates_the_2f1():
     # prediction is checked against where that fallback really happens, not against itself.
     import mpmath
 
-    from cascade_theory.exponent import ARB_FROM
+    from cascade_theory.driven.exponent import ARB_FROM
 
     real = mpmath.hyp2f1
     for P in grid_points([2, 5], [0, "0.5", 1], [0, "0.3", "0.9"]):
@@ -129,7 +135,7 @@ def test_cold_table_at_1000_digits_is_byte_identical_for_1_and_2_workers():
 
 
 def test_bench_dask_without_distributed_is_one_row_that_says_why(monkeypatch):
-    from cascade_theory import bench
+    from cascade_theory.cost import bench
 
     monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed -> ImportError
     rows = bench.bench_dask(8)
@@ -145,7 +151,8 @@ def test_bench_dask_without_distributed_is_one_row_that_says_why(monkeypatch):
 def test_bench_terminal_table_shows_skipped_and_unmeasured_rows(capsys):
     """The terminal table (not only the report) takes a row without seconds or speed-up:
     the Dask start row has no speed-up, a skipped row has neither (a TypeError before)."""
-    from cascade_theory import bench, cli
+    from cascade_theory.cli import app as cli
+    from cascade_theory.cost import bench
 
     rows = (
         bench.SweepTiming("dask LocalCluster (processes): start", 2, 48, 1000, 0.7, None),

@@ -14,7 +14,7 @@ from cascade_theory import (
     sigma_bounds,
     sigma_enclosure,
 )
-from cascade_theory.params import MAX_DIGITS, check_digits, exact, float_digits
+from cascade_theory.core.params import MAX_DIGITS, check_digits, exact, float_digits
 
 
 def test_decimal_string_is_exact():

@@ -1,11 +1,11 @@
-"""The phi_d figures (cascade_theory.plots_cooling): registered, drawn from small inputs."""
+"""The phi_d figures (cascade_theory.outputs.plots_cooling): registered, drawn from small inputs."""
 
 import subprocess
 import sys
 
 import pytest
 
-from cascade_theory import plots, plots_cooling
+from cascade_theory.outputs import plots, plots_cooling
 
 PNG = b"\x89PNG"
 

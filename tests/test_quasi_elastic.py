@@ -14,7 +14,7 @@ from cascade_theory import (
     sigma_enclosure,
     sigma_quasi_elastic,
 )
-from cascade_theory.precision import to_mpf
+from cascade_theory.core.precision import to_mpf
 
 
 def test_kappa_closed_form_3d_hard_spheres():

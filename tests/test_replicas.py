@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
 from cascade_theory.sim.run import combine_replicas, replica_seeds, simulate_ensemble
 
 QUICK = "cascade-3d-hard-spheres-quick"

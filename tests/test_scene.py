@@ -1,6 +1,6 @@
 import pytest
 
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
 from cascade_theory.sim.scene import DEFAULTS, builtin_scenes, load_scene, scene_from_dict
 
 

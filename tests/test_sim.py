@@ -199,7 +199,7 @@ def test_quick_validation_agrees_with_the_stored_evidence(quick_validation):
 
 
 def test_scan_scene_fits_exponents():
-    from cascade_theory.scaling import scaling_exponents
+    from cascade_theory.driven.scaling import scaling_exponents
 
     scene = scene_from_dict(
         {
@@ -292,7 +292,7 @@ def test_bins_monte_carlo_conserves_and_agrees_with_deterministic():
 
 
 def test_scene_method_keys():
-    from cascade_theory.params import ParameterError
+    from cascade_theory.core.params import ParameterError
 
     with pytest.raises(ParameterError, match=r"scene\.method"):
         scene_from_dict({"scene": {"model": "bins", "d": 1, "method": "exact"}})
@@ -376,7 +376,7 @@ def test_validation_report_carries_the_convergence_scans():
 
 def test_a_result_shows_itself_in_jupyter():
     pytest.importorskip("pandas")
-    from cascade_theory.notebook import sim_result_html
+    from cascade_theory.outputs.notebook import sim_result_html
     from cascade_theory.sim.run import simulate
 
     res = simulate("cascade-3d-hard-spheres-quick")

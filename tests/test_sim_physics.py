@@ -4,7 +4,7 @@ Every prediction here comes from the scene's ``(d, lam, r)`` through an independ
 route: ``p = (1 - r)/2`` (Eq. (rule): the normal relative velocity is reversed and
 multiplied by ``r = 1 - 2p``), exact pair sums over known velocities computed here in
 numpy, the closed-form angular averages of Eq. (g) (``cascade_theory.collision``) and
-Eq. (main) (``cascade_theory.exponent.sigma``).  Nothing is read from the engine's own
+Eq. (main) (``cascade_theory.driven.exponent.sigma``).  Nothing is read from the engine's own
 state (its ``p``, its counters of dissipated energy) except what it reports as
 measured: the velocities, the number of accepted collisions and the tail exponent.
 
@@ -21,7 +21,7 @@ import pytest
 from scipy.stats import t as student_t
 
 from cascade_theory.collision import mean_mu_power, post_collision
-from cascade_theory.exponent import sigma
+from cascade_theory.driven.exponent import sigma
 from cascade_theory.sim.gas import GasState, run_gas_until
 from cascade_theory.sim.run import simulate
 from cascade_theory.sim.scene import scene_from_dict

@@ -3,8 +3,8 @@ from fractions import Fraction
 
 import pytest
 
-from cascade_theory.params import ParameterError
-from cascade_theory.sweep import grid_points, parse_axis, run_tasks, sweep_sigma
+from cascade_theory.core.params import ParameterError
+from cascade_theory.driven.sweep import grid_points, parse_axis, run_tasks, sweep_sigma
 
 
 def test_parse_axis_ranges_are_exact_and_inclusive():

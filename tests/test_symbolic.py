@@ -11,8 +11,8 @@ from hypothesis import example, find, given, settings
 from hypothesis import strategies as st
 
 from cascade_theory.collision import m_s
-from cascade_theory.params import ParameterError
-from cascade_theory.symbolic import (
+from cascade_theory.core.params import ParameterError
+from cascade_theory.driven.symbolic import (
     PROOF_STATUSES,
     certified_ms_sign,
     derivation_ids,
@@ -198,7 +198,7 @@ def test_sign_change_refuses_outside_the_mixed_range():
 def test_ms_sign_takes_the_model_rule():
     # The proofs' M_s is the collision model's (issue 13 item 2); the paper's by default.
     from cascade_theory.collision import PaperModel
-    from cascade_theory.symbolic import certified_ms_sign, ms_sign_change_mu
+    from cascade_theory.driven.symbolic import certified_ms_sign, ms_sign_change_mu
 
     assert (
         certified_ms_sign(Fraction(3, 2), Fraction(1), Fraction(1, 2), model=PaperModel) == -1

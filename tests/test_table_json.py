@@ -16,8 +16,8 @@ from pathlib import Path
 import mpmath
 import pytest
 
-from cascade_theory.exponent import sigma
-from cascade_theory.params import Params
+from cascade_theory.core.params import Params
+from cascade_theory.driven.exponent import sigma
 
 ROOT = Path(__file__).resolve().parent.parent
 

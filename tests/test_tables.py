@@ -10,9 +10,9 @@ from pathlib import Path
 import mpmath
 import pytest
 
-from cascade_theory.exponent import sigma, sigma_certified_digits
-from cascade_theory.params import ParameterError
-from cascade_theory.tables import (
+from cascade_theory.core.params import ParameterError
+from cascade_theory.driven.exponent import sigma, sigma_certified_digits
+from cascade_theory.outputs.tables import (
     Table,
     changed_tables,
     exact_decimal,

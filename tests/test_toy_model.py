@@ -20,8 +20,8 @@ import pytest
 import cascade_theory as ct
 from cascade_theory import cli
 from cascade_theory.collision import RandomRestitutionModel, unregister_law
-from cascade_theory.params import exact
-from cascade_theory.precision import to_arb, to_mpf
+from cascade_theory.core.params import exact
+from cascade_theory.core.precision import to_arb, to_mpf
 from tests.conformance import battery, interval_999, scene_of
 from tests.test_cli_models import gauss_legendre_nodes, root_by_quadrature
 
@@ -105,7 +105,7 @@ def test_table_of_the_registered_law(ramp):
 
 
 def test_cost_prediction_of_the_registered_law(ramp):
-    from cascade_theory.cost import predict_seconds
+    from cascade_theory.cost.prediction import predict_seconds
 
     model = ct.parse_model(f"d=3 lam=1 r={ramp}")
     seconds = predict_seconds("sigma", digits=15, model=model)

@@ -18,7 +18,7 @@ from cascade_theory.collision.restitution import (
     ViscoelasticModel,
     restitution_model,
 )
-from cascade_theory.params import ParameterError
+from cascade_theory.core.params import ParameterError
 from cascade_theory.sim import cascade
 from cascade_theory.sim.scene import Scene, load_scene, scene_from_dict
 from tests.laws import ConstantLaw
@@ -136,7 +136,7 @@ def test_recorded_viscoelastic_run_is_reproduced():
 
 def test_cli_sigma_refuses_a_velocity_dependent_law(capsys):
     """One line on stderr, exit 2, no traceback: r(g_n) has no exponent."""
-    from cascade_theory.cli import main
+    from cascade_theory.cli.app import main
 
     code = main(["sigma", "--d", "3", "--lam", "1", "--r", "viscoelastic:0.9:0"])
     err = capsys.readouterr().err

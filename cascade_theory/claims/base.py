@@ -153,7 +153,7 @@ class Claim:
         return self.verdict.status
 
     def _repr_html_(self) -> str:
-        from ..notebook import claim_html
+        from ..outputs.notebook import claim_html
 
         return claim_html(self)
 
@@ -181,13 +181,13 @@ class Ledger(list):
     """
 
     def _repr_html_(self) -> str:
-        from ..notebook import ledger_html
+        from ..outputs.notebook import ledger_html
 
         return ledger_html(self)
 
     def to_pandas(self):
-        """The claims as a DataFrame (see :func:`cascade_theory.notebook.ledger_to_pandas`)."""
-        from ..notebook import ledger_to_pandas
+        """The claims as a DataFrame (see :func:`~.notebook.ledger_to_pandas`)."""
+        from ..outputs.notebook import ledger_to_pandas
 
         return ledger_to_pandas(self)
 

@@ -1,4 +1,4 @@
-"""Ledger entries for the symbolic suite (:mod:`cascade_theory.symbolic`), by section.
+"""Ledger entries for the symbolic suite (:mod:`cascade_theory.driven.symbolic`), by section.
 
 Each section module registers the derivations of its section with
 :func:`register_derivations`; ``tests/test_claims.py`` checks that every
@@ -23,7 +23,7 @@ def symbolic_claim(did: str, verdict: Verdict | None = None) -> Claim:
     >>> symbolic_claim("ineq-sum").status
     <Status.QUALIFIED: 'qualified'>
     """
-    from ..symbolic import prove
+    from ..driven.symbolic import prove
 
     result = prove(did)
     if verdict is None:

@@ -55,7 +55,7 @@ def _lorentzian() -> Claim:
 
 @claim("divergences", "III")
 def _divergences() -> Claim:
-    from ..exponent import sigma
+    from ..driven.exponent import sigma
 
     rows = []
     finite_energy, infinite_energy, dissipation_ok = [], [], True

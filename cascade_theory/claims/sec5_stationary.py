@@ -7,8 +7,8 @@ from itertools import pairwise
 
 import mpmath
 
-from ..exponent import quasi_elastic_kappa, sigma, sigma_bounds, sigma_enclosure
-from ..precision import to_mpf
+from ..core.precision import to_mpf
+from ..driven.exponent import quasi_elastic_kappa, sigma, sigma_bounds, sigma_enclosure
 from .base import Claim, claim
 from .derivations import register_derivations
 from .rules import combine, holds_status, printed_value_status

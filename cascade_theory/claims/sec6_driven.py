@@ -13,7 +13,7 @@ from pathlib import Path
 
 import mpmath
 
-from ..exponent import sigma
+from ..driven.exponent import sigma
 from ..sim.provenance import stale_reasons
 from .base import Claim, Verdict, claim
 from .derivations import register_derivations

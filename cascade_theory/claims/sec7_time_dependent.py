@@ -16,9 +16,9 @@ from pathlib import Path
 
 import mpmath
 
-from ..asymptotics import g_asymptotic, g_constants, small_x_fit, tail_ratio, x_at_level
-from ..cutoff import a_n, dphi, g, h, one_minus_phi, phi
-from ..precision import to_mpf
+from ..cooling.asymptotics import g_asymptotic, g_constants, small_x_fit, tail_ratio, x_at_level
+from ..cooling.cutoff import a_n, dphi, g, h, one_minus_phi, phi
+from ..core.precision import to_mpf
 from .base import Claim, claim
 from .derivations import register_derivations, symbolic_claim
 from .evidence import VALIDATION, evidence_claim
@@ -55,7 +55,7 @@ def _normalisation_ratio(lam: Fraction) -> mpmath.mpf:
 
 @claim("sym-cutoff-normalisation", "VII")
 def _cutoff_normalisation() -> Claim:
-    from ..symbolic import prove
+    from ..driven.symbolic import prove
 
     proved = prove("cutoff-normalisation").status != "failed"
     at_half, at_one = _normalisation_ratio(Fraction(1, 2)), _normalisation_ratio(Fraction(1))

@@ -90,7 +90,7 @@ def _models() -> list[tuple[str, object]]:
 
 @claim("outlook-generalized-models", "VIII")
 def _generalized() -> Claim:
-    from ..exponent import sigma
+    from ..driven.exponent import sigma
 
     rows, outside, missed = [], [], []
     values = {}
@@ -135,7 +135,7 @@ def _generalized() -> Claim:
 @claim("outlook-viscoelastic", "VIII")
 def _viscoelastic() -> Claim:
     from ..collision.restitution import ViscoelasticLaw, ViscoelasticModel
-    from ..exponent import sigma
+    from ..driven.exponent import sigma
 
     model = ViscoelasticModel(3, 1, ViscoelasticLaw(*_VISCOELASTIC_LAW))
     lo, hi = model.d + 1 + model.lam, model.d + 2 + model.lam

@@ -2,7 +2,7 @@
 
 The paper solves the cut-off scaling function only in 1D and writes: "Although
 we analyzed only the one-dimensional case, we expect the same behavior in
-higher-dimension".  :mod:`cascade_theory.cutoff_d` solves the d-dimensional
+higher-dimension".  :mod:`cascade_theory.cooling.cutoff_d` solves the d-dimensional
 equation (derivation and error control in docs/cooling.md); these claims check
 the statement point by point on its verified solutions for 2D and 3D hard
 spheres (``lam = 1``, ``r = 0``): the V(t) law, the large-x form, the small-x form.
@@ -57,15 +57,15 @@ _STATEMENT = (
 
 
 def _measure():
-    from ..cutoff_d import measure_asymptotics
+    from ..cooling.cutoff_d import measure_asymptotics
 
     return {case: measure_asymptotics(case[1], case[0], case[2]) for case in _CASES}
 
 
 @claim("cooling-higher-d-haff", "VIII")
 def _haff() -> Claim:
-    from ..cutoff_d import solve_cutoff_d
-    from ..precision import VerificationError
+    from ..cooling.cutoff_d import solve_cutoff_d
+    from ..core.precision import VerificationError
 
     found, failures = [], []
     for d, lam, r in _CASES:

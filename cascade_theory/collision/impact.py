@@ -10,7 +10,7 @@ dimension every impact is head-on (``mu = 1``).
 Each quadrature is verified by its own error estimate (the difference of the
 last two tanh-sinh levels) against ``10^(3 - dps)``; where it fails (a kink,
 a peak narrower than the nodes resolve) the interval is split into 16 pieces,
-and if that fails too :class:`~cascade_theory.precision.VerificationError` is
+and if that fails too :class:`~cascade_theory.core.precision.VerificationError` is
 raised rather than an inaccurate average returned.
 """
 
@@ -21,7 +21,7 @@ from fractions import Fraction
 
 import mpmath
 
-from ..precision import VerificationError, to_mpf
+from ..core.precision import VerificationError, to_mpf
 
 __all__ = ["impact_average_mp"]
 

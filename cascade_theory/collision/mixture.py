@@ -9,7 +9,7 @@ the weighted mean of the components' root functions,
     G(s) = sum_k w_k G_k(s),
 
 with ``G_k`` the closed form of Eq. (main) at ``r = r_k``, each evaluated by the one
-implementation of Eq. (main) (:class:`~cascade_theory.main_equation.MainEquation`):
+implementation of Eq. (main) (:class:`~cascade_theory.collision.main_equation.MainEquation`):
 :meth:`RestitutionMixture.root_function_mp` for the solver (huge ``d`` included, where
 the 2F1 is summed with a proved tail), :meth:`RestitutionMixture.root_function_arb`
 for the certified enclosure (the weights exact rationals).  The general quadrature over
@@ -26,9 +26,9 @@ import flint
 import mpmath
 import numpy as np
 
-from ..main_equation import main_equation, main_root_arb
-from ..params import ParameterError, exact
-from ..precision import to_arb, to_mpf
+from ..core.params import ParameterError, exact
+from ..core.precision import to_arb, to_mpf
+from .main_equation import main_equation, main_root_arb
 from .model import CollisionModel, CostHint, gas_runs, gas_view
 from .paper import PaperModel
 from .rule import alpha_np, beta_np
@@ -109,7 +109,7 @@ class RestitutionMixture(CollisionModel):
     def root_function_mp(self, s, dps: int = 30) -> mpmath.mpf:
         """``G(s) = sum_k w_k G_k(s)`` to ``dps`` digits, each ``G_k`` Eq. (main) at ``r_k``.
 
-        Each term by :meth:`~cascade_theory.main_equation.MainEquation.mp` (which adds
+        Each term by :meth:`~cascade_theory.collision.main_equation.MainEquation.mp` (which adds
         the digits its closed form loses, and sums the 2F1 with a proved tail from
         ``d = SERIES_D`` on): the paper's path, huge ``d`` included.  The quadrature over
         the events (:meth:`root_function_quad`) is the independent check.

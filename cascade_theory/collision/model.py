@@ -31,10 +31,10 @@ from typing import TYPE_CHECKING
 import mpmath
 import numpy as np
 
-from ..params import Params
+from ..core.params import Params
 
 if TYPE_CHECKING:
-    from ..main_equation import MainParams
+    from .main_equation import MainParams
 
 __all__ = ["CollisionModel", "CostHint", "ParamsModel", "gas_runs", "gas_view", "is_model"]
 
@@ -43,7 +43,7 @@ __all__ = ["CollisionModel", "CostHint", "ParamsModel", "gas_runs", "gas_view", 
 class CostHint:
     """What the cost model needs to predict a model's sigma (and enclosure) time.
 
-    The cost model (:func:`cascade_theory.cost.predict_seconds`) asks a model
+    The cost model (:func:`cascade_theory.cost.prediction.predict_seconds`) asks a model
     for its hint and never checks the model's class: ``path`` names the law
     calibrated for that way of computing the exponent (``data/cost_models.json``,
     docs/cost.md), ``size`` the units of work it repeats (the components of a
@@ -175,7 +175,7 @@ class CollisionModel(abc.ABC):
         A model whose ``G(s)`` is Eq. (main) at some index ``lam' > -1`` (the
         paper's, a soft potential, a power angle law at ``lam + 2k``) returns it:
         the solver and the enclosure then take the paper's path
-        (:class:`~cascade_theory.main_equation.MainEquation`, huge ``d`` included),
+        (:class:`~cascade_theory.collision.main_equation.MainEquation`, huge ``d`` included),
         with ``sigma = d + lam + s`` at the model's own ``lam``.
 
         Examples
@@ -240,7 +240,7 @@ class CollisionModel(abc.ABC):
             The engine cannot run this model; the message names the engines that can.
         """
         if engine not in self.engines:
-            from ..params import ParameterError
+            from ..core.params import ParameterError
 
             runs = ", ".join(sorted(self.engines)) or "none"
             raise ParameterError(
@@ -279,7 +279,7 @@ class CollisionModel(abc.ABC):
 
         Models whose root function is a closed form (or an integral that
         ``flint.acb.integral`` proves) implement it; the certified enclosure
-        (:func:`cascade_theory.exponent.sigma_enclosure`) needs it.
+        (:func:`cascade_theory.driven.exponent.sigma_enclosure`) needs it.
 
         Raises
         ------
@@ -303,7 +303,7 @@ class CollisionModel(abc.ABC):
 
 
 class ParamsModel(CollisionModel):
-    """A collision model built on one exact :class:`~cascade_theory.params.Params`, ``params``.
+    """A collision model built on one exact :class:`~cascade_theory.core.params.Params`, ``params``.
 
     Supplies ``d``, ``lam`` and ``r`` from it, so that each model does not repeat them.
 

@@ -14,8 +14,8 @@ from fractions import Fraction
 import mpmath
 import numpy as np
 
-from ..params import Params
-from ..precision import to_mpf
+from ..core.params import Params
+from ..core.precision import to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
 from .model import ParamsModel, gas_runs
@@ -31,7 +31,7 @@ class PaperModel(ParamsModel):
     Parameters
     ----------
     d, lam, r : number
-        As for :class:`~cascade_theory.params.Params` (exact; strings are decimals).
+        As for :class:`~cascade_theory.core.params.Params` (exact; strings are decimals).
 
     Examples
     --------
@@ -72,7 +72,7 @@ class PaperModel(ParamsModel):
         :func:`~cascade_theory.collision.impact.impact_average_mp` with the rate
         weight as its power: the endpoint singularities are substituted away and
         each quadrature is verified by its error estimate (a
-        :class:`~cascade_theory.precision.VerificationError` otherwise).
+        :class:`~cascade_theory.core.precision.VerificationError` otherwise).
 
         Examples
         --------
@@ -126,7 +126,7 @@ class PaperModel(ParamsModel):
 
     @property
     def certifiable(self) -> bool:  # type: ignore[override]
-        """Eq. (main) in Arb (:func:`cascade_theory.exponent.sigma_enclosure`)."""
+        """Eq. (main) in Arb (:func:`cascade_theory.driven.exponent.sigma_enclosure`)."""
         return True
 
     def options(self) -> dict[str, str]:

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
-from ..params import ParameterError, parse_exact
+from ..core.params import ParameterError, parse_exact
 from .angles import AngleModel, PowerAngleLaw
 from .mixture import RestitutionMixture
 from .model import CollisionModel
@@ -163,7 +163,7 @@ def parse_law(text: object):
     >>> parse_law("gauss:0:1")
     Traceback (most recent call last):
     ...
-    cascade_theory.params.ParameterError: r = gauss:0:1 is out of range: allowed ...
+    cascade_theory.core.params.ParameterError: r = gauss:0:1 is out of range: allowed ...
     """
     if not is_law_text(text):
         return PointLaw(parse_exact(text, "r"))
@@ -213,7 +213,7 @@ def parse_restitution(text: str):
     >>> parse_restitution("gauss:0:1")
     Traceback (most recent call last):
     ...
-    cascade_theory.params.ParameterError: r = gauss:0:1 is out of range: allowed ...
+    cascade_theory.core.params.ParameterError: r = gauss:0:1 is out of range: allowed ...
     """
     return parse_law(text)
 
@@ -311,7 +311,7 @@ def parse_model(text: str) -> CollisionModel:
     >>> parse_model("d=3 lam=1 colour=red")
     Traceback (most recent call last):
     ...
-    cascade_theory.params.ParameterError: model = colour=red is out of range: allowed ...
+    cascade_theory.core.params.ParameterError: model = colour=red is out of range: allowed ...
     """
     words: dict[str, str] = {}
     for word in str(text).split():

@@ -16,7 +16,7 @@ the second is a one-dimensional integral over ``r`` (mpmath tanh-sinh for the
 value, ``flint.acb.integral`` for the proof).  From ``d = LAW_SERIES_D`` on the 2F1's
 series is averaged term by term instead: ``E_r[2F1] - 1 = sum_k t_k E[z^k]``,
 ``z = 1 - p^2``, with a proved tail bound valid for every law on ``[0, 1]``
-(:func:`~cascade_theory.main_equation.hyp2f1_mean_minus_one_mp`); the moments are exact
+(:func:`~cascade_theory.collision.main_equation.hyp2f1_mean_minus_one_mp`); the moments are exact
 for a law with ``r_moment(j) = E[r^j]`` (uniform, Beta: :func:`mean_z_power`) and the
 law's ``expect_mp``/``expect_arb`` of the polynomial otherwise, so huge ``d``
 (``1e17``, ``1e400``) takes milliseconds.  Laws: :class:`UniformLaw`,
@@ -44,15 +44,15 @@ import flint
 import mpmath
 import numpy as np
 
-from ..main_equation import (
+from ..core.params import ParameterError, exact
+from ..core.precision import to_arb, to_mpf
+from .averages import mean_rate_weight
+from .impact import impact_average_mp
+from .main_equation import (
     hyp2f1_mean_minus_one_arb,
     hyp2f1_mean_minus_one_mp,
     main_equation,
 )
-from ..params import ParameterError, exact
-from ..precision import to_arb, to_mpf
-from .averages import mean_rate_weight
-from .impact import impact_average_mp
 from .mixture import RestitutionMixture
 from .model import CollisionModel, CostHint, gas_runs, gas_view
 from .paper import PaperModel
@@ -84,7 +84,7 @@ _NAN = flint.acb(flint.arb("nan"))
 
 LAW_SERIES_D = 10**4
 """From this d on ``E_r[2F1] - 1`` is summed over the moments ``E[z^k]`` of the law
-(:func:`~cascade_theory.main_equation.hyp2f1_mean_minus_one_mp`, a proved tail) instead of
+(:func:`~cascade_theory.collision.main_equation.hyp2f1_mean_minus_one_mp`, a proved tail) instead of
 integrated over ``r``: mpmath's 2F1 at ``c = (d + lam)/2`` inside the quadrature takes 4 to
 12 s at d = 1e4 (15 digits) and stops converging by d = 1e6, while the series gains about
 ``log10(c)`` digits a term."""
@@ -429,7 +429,7 @@ class RandomRestitutionModel(CollisionModel):
         """``G(s)``: ``E[q^s]`` closed, ``E[2F1]`` by quadrature over ``r`` (Eq. (main)).
 
         From ``d = LAW_SERIES_D`` on, ``E[2F1] - 1`` over the law's moments of ``z`` with
-        a proved tail and ``R(s)`` by :class:`~cascade_theory.main_equation.MainEquation`.
+        a proved tail and ``R(s)`` by :class:`~cascade_theory.collision.main_equation.MainEquation`.
 
         Examples
         --------
@@ -484,7 +484,7 @@ class RandomRestitutionModel(CollisionModel):
         (``(d - 1 + s)/2`` an integer, where the connection formula has poles) is
         returned as it is; the sign-change proof then fails rather than lies.  From
         ``d = LAW_SERIES_D`` on: the moment series with its proved tail
-        (:func:`~cascade_theory.main_equation.hyp2f1_mean_minus_one_arb`).
+        (:func:`~cascade_theory.collision.main_equation.hyp2f1_mean_minus_one_arb`).
         """
         d, lam, law = self.d, self.lam, self.law
         if d == 1:
@@ -603,7 +603,7 @@ def mean_z_power(law: object, k: int) -> Fraction:
     """``E[z^k]``, ``z = 1 - p^2 = (1 + r)(3 - r)/4``, exactly from the law's ``r_moment(j)``.
 
     The moments of Eq. (main)'s argument over a law of ``r``
-    (:func:`~cascade_theory.main_equation.hyp2f1_mean_minus_one_mp` sums ``E_r[2F1]``
+    (:func:`~cascade_theory.collision.main_equation.hyp2f1_mean_minus_one_mp` sums ``E_r[2F1]``
     from them at huge d): ``z^k`` is a polynomial of degree ``2k`` in ``r``.
 
     Examples

@@ -9,7 +9,7 @@ Euler's integral behind Eq. (main) need only the angular integral
     <mu^(lam/2)> = C int_0^1 mu^((lam - 1)/2) (1 - mu)^((d - 3)/2) dmu
 
 to be finite, that is ``lam > -1``: the closed form (the root function of
-:mod:`cascade_theory.exponent`)
+:mod:`cascade_theory.driven.exponent`)
 
     G(s) = q^s R(s) + 2F1(-s/2, (lam + 1)/2; (d + lam)/2; 1 - p^2) - 1,
     R(s) = Gamma((s + lam + 1)/2) Gamma((d + lam)/2)
@@ -21,7 +21,7 @@ Boltzmann equation has no finite loss term, so ``lam <= -1`` is refused.
 
 :func:`main_root_mp` and :func:`main_root_arb` evaluate that closed form for
 any ``lam > -1`` (the angle laws of :mod:`.angles` use it with an effective
-index); they are the one implementation in :mod:`cascade_theory.main_equation`,
+index); they are the one implementation in :mod:`cascade_theory.collision.main_equation`,
 re-exported here.  :class:`SoftPotentialModel` is the collision model: its
 :meth:`~SoftPotentialModel.closed_form` sends the solver and the enclosure down the
 paper's path (huge ``d`` included), so for ``0 <= lam <= 1`` it gives the paper's
@@ -37,11 +37,11 @@ import flint
 import mpmath
 import numpy as np
 
-from ..main_equation import MainParams, closed_form_extra_digits, main_root_arb, main_root_mp
-from ..params import ParameterError, check_digits, exact
-from ..precision import at_two_precisions, to_mpf
+from ..core.params import ParameterError, check_digits, exact
+from ..core.precision import at_two_precisions, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
+from .main_equation import MainParams, closed_form_extra_digits, main_root_arb, main_root_mp
 from .model import CollisionModel, CostHint
 from .rule import alpha, alpha_np, beta, beta_np
 
@@ -73,7 +73,7 @@ def check_soft_lam(lam: object, name: str = "lam") -> Fraction:
     >>> check_soft_lam(-1)
     Traceback (most recent call last):
     ...
-    cascade_theory.params.ParameterError: lam = -1 is out of range: allowed -1 < lam <= 1 (...)
+    cascade_theory.core.params.ParameterError: lam = -1 is out of range: allowed -1 < lam <= 1 (...)
     """
     value = exact(lam, name)
     if value <= -1:

@@ -73,11 +73,11 @@ import flint
 import mpmath
 import numpy as np
 
-from ..main_equation import arb_to_mpf, hyp2f1_arb
-from ..params import ParameterError, Params, exact
-from ..precision import VerificationError, arb_workdps, to_arb, to_mpf
+from ..core.params import ParameterError, Params, exact
+from ..core.precision import VerificationError, arb_workdps, to_arb, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
+from .main_equation import arb_to_mpf, hyp2f1_arb
 from .model import CollisionModel, CostHint, ParamsModel, gas_runs, gas_view
 
 __all__ = [
@@ -141,7 +141,7 @@ class SpeciesMixture(ParamsModel):
     Parameters
     ----------
     d, lam, r : number
-        As for :class:`~cascade_theory.params.Params` (exact; strings are decimals).
+        As for :class:`~cascade_theory.core.params.Params` (exact; strings are decimals).
     masses : sequence of numbers
         ``m_k > 0``.
     fractions : sequence of numbers

@@ -221,7 +221,7 @@ def local_slopes(
     >>> [round(row["slope"], 6) for row in rows], round(rows[0]["adiabatic"], 6)
     ([5.5, 5.5, 5.5, 5.5, 5.5], 5.437695)
     """
-    from ..exponent import sigma
+    from ..driven.exponent import sigma
     from .observe import batch_tail_exponent
 
     lo, hi = (math.log10(w) for w in window)
@@ -324,10 +324,10 @@ def run_cooling_cascade(scene: Scene, progress: Callable[[int, int], None] | Non
     ``[t, oo)``.  The ratio ``n(v, t)/n_s(v)`` should equal ``phi_d(v/V(t))``
     (Eq. (scaling)).
 
-    1D: ``phi`` of :mod:`cascade_theory.cutoff` and, for ``p = q = 1/2`` and a
+    1D: ``phi`` of :mod:`cascade_theory.cooling.cutoff` and, for ``p = q = 1/2`` and a
     source far above, ``V(t) = (c lam t)^(-1/lam) = 2 t^(-1/lam)`` (Eqs. (Vhaff),
     (decaysoln) with ``c = 2^-lam/lam``).  ``d = 2, 3`` (the paper's model,
-    ``0 < lam <= 1``): ``phi_d`` of :mod:`cascade_theory.cutoff_d` in its
+    ``0 < lam <= 1``): ``phi_d`` of :mod:`cascade_theory.cooling.cutoff_d` in its
     normalisation ``lam c / <mu^(lam/2)> = 2^-lam``, so that
     ``V(t) = (c lam t)^(-1/lam) = 2 (m t)^(-1/lam)``.
 
@@ -351,7 +351,7 @@ def run_cooling_cascade(scene: Scene, progress: Callable[[int, int], None] | Non
 
 def _check_cooling_d(scene: Scene) -> None:
     """phi_d exists for the paper's model in d = 2, 3 with 0 < lam <= 1."""
-    from ..params import ParameterError
+    from ..core.params import ParameterError
 
     if scene.d not in (2, 3):
         raise ParameterError("scene.d", scene.d, "1, 2 or 3 for the cooling cascade")
@@ -441,7 +441,7 @@ def _phi_and_half(lam, d, r):
     """``phi_d`` as a float function (0 beyond ``x_max``) and the ``x`` where it is 1/2."""
     from scipy.optimize import brentq
 
-    from ..cutoff_d import solve_cutoff_d
+    from ..cooling.cutoff_d import solve_cutoff_d
 
     sol = solve_cutoff_d(lam, d, r)  # verified (residual, second resolution)
 

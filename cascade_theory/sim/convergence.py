@@ -32,7 +32,7 @@ two decades a small power is indistinguishable from the two-parameter ``1/ln x``
 the slowest of these approaches.  The extrapolation carries this choice of form.
 
 Only ``simulate``, ``scene_from_dict`` and ``load_scene`` of the simulation package
-are used, and Eq. (main) from :mod:`cascade_theory.exponent`.
+are used, and Eq. (main) from :mod:`cascade_theory.driven.exponent`.
 """
 
 from __future__ import annotations
@@ -461,7 +461,7 @@ def _engine_fit(points: list[Point]) -> dict | None:
 
 def plot_convergence(data: dict, path) -> object:
     """Figure: local exponent minus Eq. (main) against V/v0, with the fitted approach."""
-    from ..plots import pyplot, save
+    from ..outputs.plots import pyplot, save
 
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -555,7 +555,7 @@ def _load_or_measure(name: str, spec: dict, cache) -> list[Point]:
     import json
     from pathlib import Path
 
-    from ..atomic import write_atomic
+    from ..core.atomic import write_atomic
 
     path = Path(cache) / f"{name}.json" if cache else None
     if path is not None and path.exists():
@@ -576,7 +576,7 @@ def main(argv=None) -> int:
     import json
     from pathlib import Path
 
-    from ..atomic import write_atomic
+    from ..core.atomic import write_atomic
     from .provenance import current_provenance
 
     parser = argparse.ArgumentParser(prog="cascade_theory.sim.convergence")

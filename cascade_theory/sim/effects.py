@@ -3,7 +3,7 @@
 A scene's ``[effects.NAME]`` table becomes the effect registered under
 ``NAME``: the class's fields are the allowed keys (with their defaults), and
 its ``__post_init__`` checks the values, raising
-:class:`~cascade_theory.params.ParameterError` with the key's full name
+:class:`~cascade_theory.core.params.ParameterError` with the key's full name
 (``effects.injection.rate``).  A new effect is a new dataclass here plus one
 ``@register("name")`` line; the scene, its echo and the engines read effects
 only through :func:`build_effects` and the registry.
@@ -23,7 +23,7 @@ import dataclasses
 import difflib
 from dataclasses import dataclass
 
-from ..params import ParameterError
+from ..core.params import ParameterError
 
 __all__ = [
     "EFFECTS",
@@ -59,7 +59,7 @@ def check_keys(table: dict, allowed, where: str) -> None:
     >>> check_keys({"partciles": 3}, ["particles", "seed"], "scene")
     Traceback (most recent call last):
     ...
-    cascade_theory.params.ParameterError: scene.partciles = 3 is out of range: allowed \
+    cascade_theory.core.params.ParameterError: scene.partciles = 3 is out of range: allowed \
 a known key (particles, seed) (did you mean particles?)
     """
     allowed = list(allowed)

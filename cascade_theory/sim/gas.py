@@ -68,7 +68,7 @@ import numpy as np
 from numba import njit
 
 from ..collision import CollisionModel, PaperModel
-from ..params import ParameterError
+from ..core.params import ParameterError
 from .fenwick import fenwick_add, tree_total
 from .observe import batch_tail_exponent, ks_lower_edge, log_edges, log_histogram, lorentzian_fit
 
@@ -1124,7 +1124,7 @@ def model_sigma(model: CollisionModel) -> float:
     >>> round(model_sigma(RestitutionMixture(2, 0, ["0.5"], [1])), 10)  # one component: Eq. (main)
     3.3757471847
     """
-    from ..exponent import sigma
+    from ..driven.exponent import sigma
 
     return float(sigma(model, digits=15))
 

@@ -336,8 +336,8 @@ def cutoff_collapse(vs, ratios, times, lam: float) -> dict:
     against ``(v/V)^lam`` where the ratio lies in ``(1e-8, 0.05)``, pooled over
     snapshots (theory ``2^lam``, from ``phi ~ a_1 exp(-(2x)^lam)``).
     """
-    from ..asymptotics import x_at_level
-    from ..cutoff import phi
+    from ..cooling.asymptotics import x_at_level
+    from ..cooling.cutoff import phi
 
     lam_arg = 1 if lam == 1 else str(lam)
     x_half = float(x_at_level(0.5, lam_arg, digits=10))

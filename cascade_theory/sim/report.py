@@ -57,7 +57,7 @@ def _bins_snapshots(plt, result: dict):
 
 
 def _bins_collapse(plt, result: dict):
-    from ..cutoff import phi
+    from ..cooling.cutoff import phi
 
     fig, ax = plt.subplots(figsize=(5.2, 4))
     for snap in result["snapshots"]:
@@ -113,7 +113,7 @@ def plot_bins(result: dict, folder: Path, suffix: str = ".png") -> list[Path]:
     Written to ``folder`` as ``NAME-snapshots``, ``NAME-collapse`` and ``NAME-vt``
     with the file type of ``suffix`` (``.png``, ``.pdf`` or ``.svg``).
     """
-    from ..plots import pyplot, save
+    from ..outputs.plots import pyplot, save
 
     plt = pyplot()
     name = result["scene"]["scene"]["name"]
@@ -126,8 +126,8 @@ def plot_bins(result: dict, folder: Path, suffix: str = ".png") -> list[Path]:
 
 def plot_collapse(result: dict, path: str | Path) -> Path:
     """n(v, t)/n_s(v) against v/V(t) for each snapshot, with the exact phi (Eq. (phig-sol))."""
-    from ..cutoff import phi
-    from ..plots import pyplot, save
+    from ..cooling.cutoff import phi
+    from ..outputs.plots import pyplot, save
 
     plt = pyplot()
     lam = result["scene"]["scene"]["lam"]
@@ -162,7 +162,7 @@ def plot_collapse(result: dict, path: str | Path) -> Path:
 
 def plot_scaling(result: dict, path: str | Path) -> Path:
     """V and v0 against gamma with the fitted and the Sec. VI exponents."""
-    from ..plots import pyplot, save
+    from ..outputs.plots import pyplot, save
 
     plt = pyplot()
     rows = result["scan"]
@@ -188,7 +188,7 @@ def _default(x):
 
 def plot_distribution(result: dict, path: str | Path) -> Path:
     """f(v) of a result in log-log with the theory slope ``v^-sigma`` through the fit window."""
-    from ..plots import pyplot, save
+    from ..outputs.plots import pyplot, save
     from .observe import density
 
     plt = pyplot()
@@ -230,9 +230,9 @@ def plot_distribution(result: dict, path: str | Path) -> Path:
 
 
 def _figure_suffix(path: str | Path, name: str) -> str:
-    """The file type of a figure path (one of :data:`~cascade_theory.plots.FORMATS`)."""
-    from ..params import ParameterError
-    from ..plots import FORMATS
+    """The file type of a figure path (one of :data:`~cascade_theory.outputs.plots.FORMATS`)."""
+    from ..core.params import ParameterError
+    from ..outputs.plots import FORMATS
 
     suffix = Path(path).suffix.lower()
     if suffix not in FORMATS:
@@ -269,7 +269,7 @@ def plot_result(result: dict, path: str | Path) -> list[Path]:
         return plot_bins(named, path.parent, suffix)
     if any("ratio" in snap for snap in result.get("snapshots", [])):
         return [plot_collapse(result, path)]
-    from ..params import ParameterError
+    from ..core.params import ParameterError
 
     held = "partial: " + result["partial_reason"] if result.get("partial") else "complete"
     raise ParameterError(
@@ -297,7 +297,7 @@ def write_result(
     >>> [p.name for p in write_result(res, tempfile.mkdtemp(), figure="f.svg")]
     ['result.json', 'histogram.csv', 'f.svg']
     """
-    from ..atomic import write_atomic
+    from ..core.atomic import write_atomic
 
     _figure_suffix(figure, "figure")  # refused before anything is written
     out = Path(out_dir)
@@ -654,7 +654,7 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
     copies have it too); ``quick`` writes ``validation-quick.json`` next to the
     report.  Returns the report's path.
     """
-    from ..atomic import write_atomic
+    from ..core.atomic import write_atomic
 
     out = Path(out_dir)
     figures = out / "figures" / "validation"

@@ -29,8 +29,8 @@ from typing import TypedDict
 
 import numpy as np
 
-from ..params import ParameterError
-from ..scaling import scaling_exponents
+from ..core.params import ParameterError
+from ..driven.scaling import scaling_exponents
 from .scene import Scene, load_scene, scene_from_dict
 
 __all__ = [
@@ -136,7 +136,7 @@ def sigma_theory(scene: Scene) -> float | None:
     >>> round(sigma_theory(scene_from_dict({"scene": base, **table})), 5)  # E_r of Eq. (main)
     3.27084
     """
-    from ..exponent import sigma
+    from ..driven.exponent import sigma
 
     if scene.collision_table:
         model = scene.collision  # no single exponent if r depends on the impact speed
@@ -211,13 +211,13 @@ class Result(dict):
     """
 
     def _repr_html_(self) -> str:
-        from ..notebook import sim_result_html
+        from ..outputs.notebook import sim_result_html
 
         return sim_result_html(self)
 
     def to_pandas(self, what: str = "summary"):
         """Observables as a DataFrame (``"summary"``, ``"histogram"``, ``"per_batch"``)."""
-        from ..notebook import sim_result_to_pandas
+        from ..outputs.notebook import sim_result_to_pandas
 
         return sim_result_to_pandas(self, what)
 
@@ -460,7 +460,7 @@ def simulate_ensemble(
         The number of replicas (seeds from :func:`replica_seeds` of the
         scene's seed) or the seeds themselves.
     executor : concurrent.futures.Executor or dask.distributed.Client, optional
-        Where to run (see :func:`cascade_theory.sweep.run_tasks`).
+        Where to run (see :func:`cascade_theory.driven.sweep.run_tasks`).
     workers : int, optional
         Without an executor: 1 runs in this process, more a local pool.
 
@@ -485,7 +485,7 @@ def simulate_ensemble(
     >>> len(ens), ens.combined["replicas"], ens.seeds == tuple(replica_seeds(3, 2))
     (2, 2, True)
     """
-    from ..sweep import run_tasks
+    from ..driven.sweep import run_tasks
 
     if not isinstance(scene, Scene):
         scene = load_scene(scene)

@@ -3,7 +3,7 @@
 A scene switches on only the effects and observables it lists.  Every key
 has a documented default (``DEFAULTS``), echoed in each result; unknown keys
 (with a did-you-mean suggestion) and out-of-range values raise
-:class:`~cascade_theory.params.ParameterError` naming the key
+:class:`~cascade_theory.core.params.ParameterError` naming the key
 (``scene.particles``, ``effects.injection.rate``, ...).  Integer keys accept
 a float with an integer value (``lines = 2e5``); ``r`` may be a TOML string,
 read as an exact decimal (``r = "0.3"``) for the collision model and Eq. (main).
@@ -42,7 +42,7 @@ from fractions import Fraction
 from importlib import resources
 from pathlib import Path
 
-from ..params import ParameterError, exact
+from ..core.params import ParameterError, exact
 from .effects import Effect, build_effects, check_keys, check_number
 
 __all__ = [
@@ -150,7 +150,7 @@ class Scene:
         return model_from_options(self.d, self.lam, self.r_exact)  # lam < 0: a soft potential
 
     def _repr_html_(self) -> str:
-        from ..notebook import scene_html
+        from ..outputs.notebook import scene_html
 
         return scene_html(self)
 

@@ -49,7 +49,7 @@ from fractions import Fraction
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ..params import ParameterError
+from ..core.params import ParameterError
 from .gas import ACC_AWARDED, ACC_INJECTIONS, GasState, run_gas_until
 
 __all__ = [
@@ -259,7 +259,7 @@ def jackknife_ratio(cooled: np.ndarray, stationary: np.ndarray) -> tuple[np.ndar
 
 
 def tabulated_phi(lam, d, r, points: int = 1000) -> Callable[[np.ndarray], np.ndarray]:
-    """``phi_d(x)`` of :func:`~cascade_theory.cutoff_d.solve_cutoff_d` as a fast vector function.
+    """``phi_d(x)`` of :func:`~cascade_theory.cooling.cutoff_d.solve_cutoff_d`, vectorised.
 
     Tabulated on a log grid of ``x`` from ``1e-3`` to ``1e3`` (or ``x_max``) and
     interpolated linearly in ``ln x``; ``1`` below the grid, ``0`` beyond it
@@ -272,7 +272,7 @@ def tabulated_phi(lam, d, r, points: int = 1000) -> Callable[[np.ndarray], np.nd
     >>> abs(float(phi(np.array([1.0]))[0]) - 0.7378607532) < 1e-4  # cutoff_d.phi_d(1, 1, 3, 0)
     True
     """
-    from ..cutoff_d import solve_cutoff_d
+    from ..cooling.cutoff_d import solve_cutoff_d
 
     sol = solve_cutoff_d(lam, d, r)  # verified: residual and a second resolution
     top = min(1e3, sol.x_max)

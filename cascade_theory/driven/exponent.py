@@ -30,7 +30,7 @@ Numerics
   hyp2f1 otherwise silently returns the elastic value when ``z`` rounds
   to 1).  Large ``d`` cancels about ``log10(d)`` digits in ``2F1 - 1``.
 * Eq. (main) itself (mpmath, Arb, the double-precision start) has one home,
-  :mod:`cascade_theory.main_equation`; :class:`Equation` is its class.  Every
+  :mod:`cascade_theory.collision.main_equation`; :class:`Equation` is its class.  Every
   model whose root function it is (:meth:`~cascade_theory.collision.CollisionModel.closed_form`)
   takes this solver and this proof.
 * :func:`sigma_enclosure` proves, in Arb ball arithmetic, that ``G`` changes
@@ -50,9 +50,8 @@ import flint
 import mpmath
 import numpy as np
 
-from .collision import CollisionModel, PaperModel, is_law_text, is_model, model_from_options
-from .float_start import bracket_root
-from .main_equation import (
+from ..collision import CollisionModel, PaperModel, is_law_text, is_model, model_from_options
+from ..collision.main_equation import (
     ARB_FROM,
     ARB_GUARD,
     FLOAT_D,
@@ -64,8 +63,9 @@ from .main_equation import (
     hyp2f1_minus_one_arb,
     log10_ceil,
 )
-from .params import ParameterError, Params, check_digits, exact, parse_exact, warn_inexact
-from .precision import (
+from ..core.float_start import bracket_root
+from ..core.params import ParameterError, Params, check_digits, exact, parse_exact, warn_inexact
+from ..core.precision import (
     VerificationError,
     arb_workdps,
     at_two_precisions,
@@ -106,7 +106,7 @@ ClosedForm = Params | MainParams
 Equation = MainEquation
 """The root function of Eq. (main) for one point: :class:`.main_equation.MainEquation`.
 
-Its one home is :mod:`cascade_theory.main_equation`; the name stays for the solver's
+Its one home is :mod:`cascade_theory.collision.main_equation`; the name stays for the solver's
 callers (``Equation(Params(d, lam, r))``)."""
 
 
@@ -378,7 +378,7 @@ def _resolve(d: object, lam: object, r: object) -> tuple[CollisionModel, ClosedF
     them); a :class:`~cascade_theory.collision.CollisionModel` in place of ``d``
     (with ``lam`` and ``r`` left out) means that model.  The second value is the
     model's :meth:`~cascade_theory.collision.CollisionModel.closed_form` (the
-    paper's ``Params``, or a :class:`~cascade_theory.main_equation.MainParams` for
+    paper's ``Params``, or a :class:`~cascade_theory.collision.main_equation.MainParams` for
     soft potentials and power angle laws): those take the paper's path, the
     solver and enclosure of Eq. (main); None means the general path (the model's
     own root function, quadrature unless it has a faster one).
@@ -765,12 +765,12 @@ class Enclosure:
         return f"[{mpmath.nstr(self.lower, n)}, {mpmath.nstr(self.upper, n)}]"
 
     def _repr_html_(self) -> str:
-        from .notebook import enclosure_html
+        from ..outputs.notebook import enclosure_html
 
         return enclosure_html(self)
 
     def _repr_latex_(self) -> str:
-        from .notebook import enclosure_latex
+        from ..outputs.notebook import enclosure_latex
 
         return enclosure_latex(self)
 

@@ -40,6 +40,8 @@ from fractions import Fraction
 import mpmath
 import numpy as np
 
+from ..core.params import ParameterError, check_digits, exact
+from ..core.precision import VerificationError, to_mpf
 from .cutoff import (
     a_n,
     check_lam,
@@ -50,8 +52,6 @@ from .cutoff import (
     phi,
     qq_infinity,
 )
-from .params import ParameterError, check_digits, exact
-from .precision import VerificationError, to_mpf
 
 __all__ = [
     "AsymptoticValue",
@@ -92,7 +92,7 @@ def g_asymptotic(s: object, lam: object, *, digits: int = 30) -> mpmath.mpf:
 
     Examples
     --------
-    >>> from cascade_theory.cutoff import g
+    >>> from cascade_theory.cooling.cutoff import g
     >>> print(mpmath.nstr(g(10**6, 1, digits=20) / g_asymptotic(10**6, 1, digits=20) - 1, 3))
     2.0e-6
     """
@@ -115,7 +115,7 @@ def one_minus_phi_saddle(x: object, lam: object, *, digits: int = 20) -> mpmath.
 
     Examples
     --------
-    >>> from cascade_theory.cutoff import one_minus_phi
+    >>> from cascade_theory.cooling.cutoff import one_minus_phi
     >>> r = one_minus_phi("2^-100", 1, digits=10) / one_minus_phi_saddle("2^-100", 1)
     >>> 0.9 < r < 1.1
     True

@@ -1,15 +1,16 @@
 """Where figures are drawn and how they are written: the Agg backend, one atomic save.
 
-The figure modules (:mod:`cascade_theory.plots`, :mod:`cascade_theory.plots_cooling`,
+The figure modules (:mod:`~cascade_theory.outputs.plots`,
+:mod:`~cascade_theory.outputs.plots_cooling`,
 the simulation reports) draw through :func:`pyplot` or :func:`figure` and write
-through :func:`save`; :mod:`cascade_theory.plots` re-exports all three.
+through :func:`save`; :mod:`cascade_theory.outputs.plots` re-exports all three.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from .atomic import atomic_path
+from ..core.atomic import atomic_path
 
 __all__ = ["FORMATS", "figure", "pyplot", "save"]
 

@@ -1,8 +1,8 @@
 """Figures of the cooling cut-off ``phi_d`` in d = 1, 2, 3 (docs/cooling.md, Sec. 4).
 
 Each function draws one figure of ``docs/figures/phi-d-*.png`` from the verified
-solutions of :func:`~cascade_theory.cutoff_d.solve_cutoff_d` and returns the
-path (registered in :data:`cascade_theory.plots.FIGURES`, so
+solutions of :func:`~cascade_theory.cooling.cutoff_d.solve_cutoff_d` and returns the
+path (registered in :data:`cascade_theory.outputs.plots.FIGURES`, so
 ``cascade-theory plot phi-d-small-x --out F.png`` draws it).  The drawing is
 done in double precision; the solutions are verified before use.
 """
@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cutoff_d as cd
+from ..cooling import cutoff_d as cd
+from ..core.params import exact
 from .figure_io import pyplot, save
-from .params import exact
 
 __all__ = [
     "plot_phi_d_large_x",
@@ -74,7 +74,7 @@ def _small_x_curve(lam, d, n_y: int):
 def plot_phi_d_small_x(path: str | Path, lams=("1", "1/2"), ds=(2, 3), n_y: int = 60) -> Path:
     """The local power ``d ln(1 - phi_d) / d ln x`` at small ``x``, dotted: ``s + 1 + 2 lam``.
 
-    In 2D and 3D it is flat at :func:`~cascade_theory.cutoff_d.small_x_power`;
+    In 2D and 3D it is flat at :func:`~cascade_theory.cooling.cutoff_d.small_x_power`;
     in 1D (black) it grows without bound (the log-normal deficit).
 
     Examples
@@ -101,10 +101,10 @@ def plot_phi_d_small_x(path: str | Path, lams=("1", "1/2"), ds=(2, 3), n_y: int 
 def plot_phi_d_large_x(
     path: str | Path, lams=("1", "1/2", "1/4"), ds=(2, 3), n_y: int = 50
 ) -> Path:
-    """``L(y) y^nu`` against ``y^-nu`` (:func:`~cascade_theory.cutoff_d.tail_rate_profile`).
+    """``L(y) y^nu`` against ``y^-nu`` (:func:`~cascade_theory.cooling.cutoff_d.tail_rate_profile`).
 
     ``L = (ln psi e^(K y))'``, ``y = x^lam``; the dots at ``y^-nu = 0`` are the
-    derived ``a`` (:func:`~cascade_theory.cutoff_d.tail_power`), ``r = 0``.
+    derived ``a`` (:func:`~cascade_theory.cooling.cutoff_d.tail_power`), ``r = 0``.
 
     Examples
     --------

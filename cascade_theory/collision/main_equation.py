@@ -12,9 +12,9 @@ paper's model (``0 <= lam <= 1``), soft potentials (``-1 < lam < 0``,
 :class:`~cascade_theory.collision.SoftPotentialModel`) and power angle laws at their
 effective index ``lam + 2k`` (:class:`~cascade_theory.collision.AngleModel`, which may
 exceed 1).  :class:`MainEquation` evaluates it for one :class:`MainParams` point; the
-solver (:mod:`cascade_theory.exponent`) and every model with this root function use it.
+solver (:mod:`cascade_theory.driven.exponent`) and every model with this root function use it.
 
-Numerics (see :mod:`cascade_theory.exponent` for the solver)
+Numerics (see :mod:`cascade_theory.driven.exponent` for the solver)
 -----------------------------------------------------------
 * mpmath below ``ARB_FROM`` digits, Arb's 2F1 (its radius checked) above;
 * from ``d = SERIES_D`` on the 2F1 - 1 is summed with a proved geometric tail
@@ -37,9 +37,9 @@ from fractions import Fraction
 import flint
 import mpmath
 
-from .float_start import bracket_root, hyp2f1_near_one
-from .params import MAX_D, ParameterError, exact
-from .precision import VerificationError, arb_workdps, fraction_digits, to_arb, to_mpf
+from ..core.float_start import bracket_root, hyp2f1_near_one
+from ..core.params import MAX_D, ParameterError, exact
+from ..core.precision import VerificationError, arb_workdps, fraction_digits, to_arb, to_mpf
 
 __all__ = [
     "ARB_FROM",
@@ -88,7 +88,7 @@ SERIES_MAX_TERMS = 200000
 class MainParams:
     """One point ``(d, lam, r)`` of Eq. (main): ``d >= 1``, ``lam > -1``, ``0 <= r < 1``, exact.
 
-    The paper's :class:`~cascade_theory.params.Params` restricted to ``0 <= lam <= 1``
+    The paper's :class:`~cascade_theory.core.params.Params` restricted to ``0 <= lam <= 1``
     has the same attributes; this one takes every index Euler's integral allows
     (soft potentials, the effective index of a power angle law).
 
@@ -100,7 +100,7 @@ class MainParams:
     >>> MainParams(3, -1, 0)
     Traceback (most recent call last):
     ...
-    cascade_theory.params.ParameterError: lam = -1 is out of range: allowed lam > -1 (...)
+    cascade_theory.core.params.ParameterError: lam = -1 is out of range: allowed lam > -1 (...)
     """
 
     d: Fraction
@@ -165,7 +165,7 @@ def closed_form_extra_digits(d: Fraction, p: Fraction) -> int:
 class MainEquation:
     """The root function G(s) of Eq. (main) for one parameter point, in three arithmetics.
 
-    ``P`` is a :class:`MainParams` or the paper's :class:`~cascade_theory.params.Params`
+    ``P`` is a :class:`MainParams` or the paper's :class:`~cascade_theory.core.params.Params`
     (anything with exact ``d``, ``lam``, ``p``, ``q``).
 
     Examples
@@ -339,7 +339,7 @@ class MainEquation:
 
         Only a starting point (the solver measures how good the start really
         was): the 2F1 by the connection formula at ``1 - z = p^2``
-        (:func:`~cascade_theory.float_start.hyp2f1_near_one`), and mpmath at 15
+        (:func:`~cascade_theory.core.float_start.hyp2f1_near_one`), and mpmath at 15
         digits where that formula degenerates (``c - a - b`` near an integer).
         """
         P = self.P

@@ -21,7 +21,7 @@ Normalisation.  ``V -> k V`` maps ``kappa -> kappa k^-lam``; we fix
 ``kappa = 2^-lam``, that is ``c = 2^-lam <mu^(lam/2)> / lam``, so that the
 leading large-x decay is ``exp[-(2x)^lam]`` in every dimension, the first
 term of Eq. (phix-g).  At ``d = 1``, ``r = 0`` this is the paper's
-``c = 2^-lam / lam`` and :func:`cascade_theory.cutoff.phi` is reproduced.
+``c = 2^-lam / lam`` and :func:`cascade_theory.cooling.cutoff.phi` is reproduced.
 
 Asymptotics (derived in docs/cooling.md, measured by :func:`measure_asymptotics`).
 With ``K = 1/kappa = 2^lam`` and ``psi = e^(-K y) chi``,
@@ -80,14 +80,14 @@ import numpy as np
 from scipy import integrate
 from scipy.special import betaln, roots_jacobi
 
-from .collision import (
+from ..collision import (
     alpha_np,
     beta_np,
     mean_mu_power,
 )
-from .exponent import root_function, sigma
-from .params import ParameterError, Params, check_digits, exact
-from .precision import VerificationError
+from ..core.params import ParameterError, Params, check_digits, exact
+from ..core.precision import VerificationError
+from ..driven.exponent import root_function, sigma
 
 __all__ = [
     "CORNER_RESOLVED",
@@ -870,7 +870,7 @@ def phi_d(x: object, lam: object, d: object, r: object, *, digits: int = MAX_DIG
     Examples
     --------
     >>> import mpmath
-    >>> from cascade_theory.cutoff import phi
+    >>> from cascade_theory.cooling.cutoff import phi
     >>> print(mpmath.nstr(phi_d(1, 1, 1, 0), 10), mpmath.nstr(phi(1, 1, digits=10), 10))
     0.4055965667 0.4055965667
     >>> print(mpmath.nstr(phi_d(1, 1, 3, 0), 10))

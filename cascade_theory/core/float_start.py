@@ -1,6 +1,6 @@
 """Double-precision pieces for the exponent solver's starting guess, without scipy.
 
-The solver (:mod:`cascade_theory.exponent`) starts from a double-precision root
+The solver (:mod:`cascade_theory.driven.exponent`) starts from a double-precision root
 of Eq. (main) and measures how good that start was; these are its tools:
 
 * :func:`hyp2f1_near_one`: Gauss's ``2F1(a, b; c; 1 - w)`` for ``0 <= w <= 1/4``

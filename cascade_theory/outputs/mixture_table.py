@@ -12,10 +12,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
-from .collision import SpeciesMixture
-from .exponent import sigma_species_certified
-from .params import ParameterError, exact
-from .precision import decimal_nearest
+from ..collision import SpeciesMixture
+from ..core.params import ParameterError, exact
+from ..core.precision import decimal_nearest
+from ..driven.exponent import sigma_species_certified
 
 __all__ = ["BinaryRow", "binary_mixture_table", "render_binary_table"]
 

@@ -13,30 +13,35 @@ __all__ = ["API", "api_markdown"]
 
 API = {
     "cascade_theory": None,  # the package's __all__
-    "cascade_theory.tables": ["sigma_table", "kappa_table", "render", "proven_digits"],
-    "cascade_theory.sweep": [
+    "cascade_theory.outputs.tables": ["sigma_table", "kappa_table", "render", "proven_digits"],
+    "cascade_theory.driven.sweep": [
         "parse_exact",
         "parse_axis",
         "grid_points",
         "sweep_sigma",
         "run_tasks",
     ],
-    "cascade_theory.atomic": ["write_atomic", "strict_json"],
-    "cascade_theory.plots": ["figure", "save"],
-    "cascade_theory.asymptotics": [
+    "cascade_theory.core.atomic": ["write_atomic", "strict_json"],
+    "cascade_theory.outputs.plots": ["figure", "save"],
+    "cascade_theory.cooling.asymptotics": [
         "g_asymptotic",
         "one_minus_phi_saddle",
         "tail_ratio",
         "small_x_fit",
         "lam0_tail_exponent",
     ],
-    "cascade_theory.cutoff_d": [
+    "cascade_theory.cooling.cutoff_d": [
         "phi_d",
         "one_minus_phi_d",
         "solve_cutoff_d",
         "measure_asymptotics",
     ],
-    "cascade_theory.symbolic": ["prove", "prove_all", "nonnegative_on_box", "certified_ms_sign"],
+    "cascade_theory.driven.symbolic": [
+        "prove",
+        "prove_all",
+        "nonnegative_on_box",
+        "certified_ms_sign",
+    ],
     "cascade_theory.sim.scene": ["load_scene", "scene_from_dict"],
     "cascade_theory.sim.run": ["simulate", "simulate_ensemble"],
     "cascade_theory.claims": ["check_all", "claim_ids"],

@@ -115,7 +115,7 @@ class InexactInputWarning(UserWarning):
     Examples
     --------
     >>> import warnings
-    >>> from cascade_theory.params import InexactInputWarning, warn_inexact
+    >>> from cascade_theory.core.params import InexactInputWarning, warn_inexact
     >>> with warnings.catch_warnings():
     ...     warnings.simplefilter("ignore", InexactInputWarning)
     ...     warn_inexact({"r": 0.8}, 25)
@@ -336,7 +336,7 @@ class Params:
     >>> Params(2, 1, 1)
     Traceback (most recent call last):
     ...
-    cascade_theory.params.ParameterError: r = 1 is out of range: allowed 0 <= r < 1 (...)
+    cascade_theory.core.params.ParameterError: r = 1 is out of range: allowed 0 <= r < 1 (...)
     """
 
     d: Fraction

@@ -42,8 +42,8 @@ from fractions import Fraction
 
 import mpmath
 
-from .params import ParameterError, check_digits, exact
-from .precision import VerificationError, at_two_precisions, to_mpf
+from ..core.params import ParameterError, check_digits, exact
+from ..core.precision import VerificationError, at_two_precisions, to_mpf
 
 __all__ = [
     "SeriesPlan",
@@ -66,7 +66,7 @@ GUARD = 10
 _LAM0 = (
     "the series degenerates at lam = 0 (Maxwell molecules: b = 1); the tail is algebraic, "
     "phi ~ x^-sigma with c sigma = 1 - p^(sigma+1) - q^(sigma+1), see "
-    "cascade_theory.asymptotics.lam0_tail_exponent"
+    "cascade_theory.cooling.asymptotics.lam0_tail_exponent"
 )
 
 

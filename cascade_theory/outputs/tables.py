@@ -21,10 +21,10 @@ from pathlib import Path
 
 import mpmath
 
-from . import __version__
-from .atomic import write_atomic
-from .params import ParameterError, check_digits
-from .sweep import grid_points, model_task, run_tasks, sweep_sigma
+from .. import __version__
+from ..core.atomic import write_atomic
+from ..core.params import ParameterError, check_digits
+from ..driven.sweep import grid_points, model_task, run_tasks, sweep_sigma
 
 __all__ = [
     "FORMATS",
@@ -73,7 +73,7 @@ class Table:
         return render(self, "latex")
 
     def to_pandas(self, *, exact: bool = False):
-        """The table as a pandas DataFrame (see :func:`cascade_theory.notebook.table_to_pandas`).
+        """The table as a pandas DataFrame (:func:`~.notebook.table_to_pandas`).
 
         Examples
         --------
@@ -360,7 +360,7 @@ def model_table(
     >>> t.headers, t.rows  # a point law is the paper's sigma(3, 1, 1/2) = 5.4376951
     (('d', 'lam', 'lo', 'hi', 'sigma'), (('3', '1', '0.5', '0.5', '5.43770'),))
     """
-    from .collision import is_model, parse_model
+    from ..collision import is_model, parse_model
 
     digits = check_digits(digits)
     models = [m if is_model(m) else parse_model(m) for m in models]  # all read before any work
@@ -407,7 +407,7 @@ def kappa_table(ds, lams, *, digits: int = 30, name: str = "kappa") -> Table:
     >>> kappa_table([3], [1], digits=5).rows  # (6 - sigma)/(1 - r) at 1 - r = 1e-12: 2.000000000
     (('3', '1', '2.0000'),)
     """
-    from .exponent import quasi_elastic_kappa
+    from ..driven.exponent import quasi_elastic_kappa
 
     digits = check_digits(digits)
     rows = []
@@ -442,7 +442,7 @@ def a_n_table(lams=(Fraction(1), Fraction(1, 2)), n_max: int = 12, *, digits: in
     >>> a_n_table([Fraction(1)], 1, digits=6).rows  # product of Eq. (an): 3.4627466194551
     (('1', '3.46275'),)
     """
-    from .cutoff import a_n
+    from ..cooling.cutoff import a_n
 
     digits = check_digits(digits)
     rows = []

@@ -31,7 +31,7 @@ from fractions import Fraction
 
 import mpmath
 
-from .params import ParameterError, Params, check_digits, parse_exact
+from ..core.params import ParameterError, Params, check_digits, parse_exact
 
 __all__ = [
     "grid_points",
@@ -106,8 +106,8 @@ def sigma_task(args: tuple[Fraction, Fraction, Fraction, int, bool]) -> dict:
     >>> sigma_task(task)["sigma"]  # angular quadrature of Eq. (root): 5.2336526144
     '5.233652614'
     """
+    from ..core.precision import decimal_outward
     from .exponent import sigma, sigma_certified_digits
-    from .precision import decimal_outward
 
     d, lam, r, digits, certified = args
     P = Params(d, lam, r)
@@ -138,9 +138,9 @@ def model_task(args: tuple[str, int, bool]) -> dict:
     >>> sigma_task_row["sigma"]  # a point law: the paper's sigma(3, 1, 1/2) = 5.437695108
     '5.437695108'
     """
-    from .collision import parse_model
+    from ..collision import parse_model
+    from ..core.precision import decimal_outward
     from .exponent import sigma, sigma_certified_digits
-    from .precision import decimal_outward
 
     text, digits, certified = args
     model = parse_model(text)

@@ -7,7 +7,7 @@ the quasi-elastic asymptote ``d + 2 + lam - kappa (1 - r)`` and the current
 point; the right panel shows ``M_s(mu)`` for ``s = sigma - d - lam``: its
 angular average weighted by ``mu^(lam/2)`` vanishes (Eq. (root)), which is
 why sigma sits where it does.  The readout prints sigma to 12 digits from
-:func:`~cascade_theory.exponent.sigma`.
+:func:`~cascade_theory.driven.exponent.sigma`.
 
 The curve is recomputed in double precision (vectorised bisection on
 Eq. (main) with scipy's ``hyp2f1``), which keeps an update to a few
@@ -23,7 +23,7 @@ from pathlib import Path
 import mpmath
 import numpy as np
 
-from .params import ParameterError, Params
+from ..core.params import ParameterError, Params
 
 __all__ = [
     "D_RANGE",
@@ -51,7 +51,7 @@ def sigma_fast(d: float, lam: float, r) -> np.ndarray:
     """sigma(d, lam, r) in double precision for an array of r (bisection on Eq. (main)).
 
     Accurate to about 1e-12 away from the hard corners (``d -> 1`` with ``r -> 1``);
-    for display only: published numbers come from :func:`~cascade_theory.exponent.sigma`.
+    for display only: published numbers come from :func:`~cascade_theory.driven.exponent.sigma`.
 
     Examples
     --------
@@ -84,7 +84,7 @@ class Panels:
     """The two panels both explorers draw: sigma(r) in its band, and M_s(mu).
 
     The matplotlib window (:class:`Explorer`) and the notebook explorer
-    (:mod:`cascade_theory.explore_widgets`) share this drawing code; only the
+    (:mod:`cascade_theory.outputs.explore_widgets`) share this drawing code; only the
     sliders differ.
 
     Parameters
@@ -129,7 +129,7 @@ class Panels:
 
     def draw(self, d: float, lam: float, r: float) -> mpmath.mpf:
         """Recompute every artist for ``(d, lam, r)``; returns sigma to 12 digits."""
-        from .exponent import quasi_elastic_kappa, sigma
+        from ..driven.exponent import quasi_elastic_kappa, sigma
 
         curve = sigma_fast(d, lam, self.rs)
         self.curve.set_data(self.rs, curve)
@@ -155,7 +155,7 @@ class Panels:
         return self.current_sigma
 
     def _draw_ms(self, s: float, r: float) -> None:
-        from .collision import alpha_np, beta_np
+        from ..collision import alpha_np, beta_np
 
         mu = np.linspace(0, 1, 401)
         p = (1 - r) / 2
@@ -174,7 +174,7 @@ def check_value(value, name: str, allowed: tuple[float, float]) -> float:
     >>> check_value("1/2", "lam", LAM_RANGE)
     0.5
     """
-    from .params import exact
+    from ..core.params import exact
 
     x = float(exact(value, name))
     if not allowed[0] <= x <= allowed[1]:
@@ -209,7 +209,7 @@ class _SliderWindow:
 
     def save(self, path: str | Path) -> Path:
         """Render the figure to a file (PNG, PDF or SVG by extension), atomically."""
-        from .atomic import atomic_path
+        from ..core.atomic import atomic_path
 
         path = Path(path)
         with atomic_path(path) as tmp:
@@ -288,7 +288,7 @@ def mixture_model(d: float, lam: float, r: float, mass_ratio: float, x1: float):
     >>> mixture_model(3.0, 1.0, 0.5, 10.0, 0.3).as_dict()["fractions"]
     ['3/10', '7/10']
     """
-    from .collision.species import SpeciesMixture
+    from ..collision.species import SpeciesMixture
 
     def exact(x: float, den: int) -> Fraction:
         return Fraction(x).limit_denominator(den)
@@ -309,7 +309,7 @@ class MixturePanels:
     Left: sigma against ``m2/m1`` (log scale) at the current composition; right:
     sigma against ``x1`` at the current mass ratio; both inside the band
     ``d + 1 + lam <= sigma <= d + 2 + lam`` with the paper's value (equal masses,
-    Eq. (main)) dashed.  Values come from :func:`~cascade_theory.exponent.sigma`
+    Eq. (main)) dashed.  Values come from :func:`~cascade_theory.driven.exponent.sigma`
     at 10 digits (a few milliseconds each).
 
     Examples
@@ -341,13 +341,13 @@ class MixturePanels:
         self.current_sigma = None
 
     def _sigma(self, *values: float) -> float:
-        from .exponent import sigma
+        from ..driven.exponent import sigma
 
         return float(sigma(mixture_model(*values), digits=10))
 
     def draw(self, d: float, lam: float, r: float, mass_ratio: float, x1: float) -> mpmath.mpf:
         """Recompute both curves for the slider values; returns sigma (12 digits)."""
-        from .exponent import sigma
+        from ..driven.exponent import sigma
 
         masses = 10.0**self.log_masses
         self.mass_curve.set_data(masses, [self._sigma(d, lam, r, m, x1) for m in masses])

@@ -1,6 +1,6 @@
 """The bounds explorer in a notebook: ipywidgets sliders driving the explorer's two panels.
 
-The panels are those of :class:`cascade_theory.explore.Panels` (the same code
+The panels are those of :class:`cascade_theory.outputs.explore.Panels` (the same code
 draws the matplotlib window of ``cascade-theory explore``): sigma(r) inside
 its band ``d + 1 + lam <= sigma <= d + 2 + lam`` with the quasi-elastic
 asymptote, and ``M_s(mu)`` for ``s = sigma - d - lam`` (Eq. (root)).  The
@@ -67,7 +67,7 @@ class WidgetExplorer(_WidgetWindow):
     Parameters
     ----------
     d, lam, r : number or str
-        Initial values (within the ranges of :mod:`cascade_theory.explore`).
+        Initial values (within the ranges of :mod:`cascade_theory.outputs.explore`).
     n_r : int
         Points of the sigma(r) curve.
 
@@ -77,7 +77,7 @@ class WidgetExplorer(_WidgetWindow):
         ``"d"``, ``"lam"``, ``"r"``.
     image : ipywidgets.Image
         The panels as PNG, replaced at each update.
-    panels : cascade_theory.explore.Panels
+    panels : cascade_theory.outputs.explore.Panels
         The artists (``curve``, ``point``, ``ms_line``, ``readout`` ...).
     widget : ipywidgets.VBox
         What a notebook displays (also through ``_ipython_display_``).
@@ -130,14 +130,14 @@ class WidgetExplorer(_WidgetWindow):
 
     @property
     def current_sigma(self) -> mpmath.mpf:
-        """Sigma at the sliders' point, 12 digits (from :func:`~cascade_theory.exponent.sigma`)."""
+        """Sigma at the sliders, 12 digits (:func:`~cascade_theory.driven.exponent.sigma`)."""
         return self.panels.current_sigma
 
 
 class MixtureWidgetExplorer(_WidgetWindow):
     """The model view in a notebook: d, lam, r, log10(m2/m1) and x1 above a binary mixture's panels.
 
-    The panels are :class:`cascade_theory.explore.MixturePanels`: sigma against the
+    The panels are :class:`cascade_theory.outputs.explore.MixturePanels`: sigma against the
     mass ratio and against the composition, inside the proved band.
 
     Examples

@@ -44,10 +44,10 @@ from pathlib import Path
 
 import mpmath
 
-from . import __version__
-from .atomic import strict_json
-from .params import ParameterError
-from .precision import VerificationError, decimal_outward
+from .. import __version__
+from ..core.atomic import strict_json
+from ..core.params import ParameterError
+from ..core.precision import VerificationError, decimal_outward
 
 __all__ = ["COMMANDS", "Command", "main"]
 
@@ -86,7 +86,7 @@ def _int_arg(name: str, text: str) -> int:
 
 
 def _digits(text: str) -> int:
-    from .params import check_digits
+    from ..core.params import check_digits
 
     return check_digits(_int_arg("digits", text))
 
@@ -98,8 +98,8 @@ def _items(text: str) -> list[str]:
 
 def _axis(text: str, name: str) -> list[tuple[str, object]]:
     """``(shown, exact value)`` for each point of a list/range argument."""
-    from .sweep import parse_axis, parse_exact
-    from .tables import exact_decimal
+    from ..driven.sweep import parse_axis, parse_exact
+    from ..outputs.tables import exact_decimal
 
     if "," in text or ":" in text:
         return [(exact_decimal(v), v) for v in parse_axis(text, name)]
@@ -108,7 +108,7 @@ def _axis(text: str, name: str) -> list[tuple[str, object]]:
 
 def _params(shown: dict[str, str], d, lam, r):
     """Validated ``Params``; an error names the value as the user typed it."""
-    from .params import Params
+    from ..core.params import Params
 
     try:
         return Params(d, lam, r)
@@ -142,7 +142,7 @@ def _out_path(text: str | None, name: str, *, folder: bool = False) -> Path | No
 
 
 def _figure_path(text: str, name: str) -> Path:
-    from .plots import FORMATS
+    from ..outputs.plots import FORMATS
 
     if not text.endswith(FORMATS):
         raise ParameterError(name, text, "a file ending in " + ", ".join(FORMATS))
@@ -214,7 +214,7 @@ def _max_seconds(args: argparse.Namespace) -> float | None:
 
 def _budget(args: argparse.Namespace, predicted: float, what: str, cheaper: list[str]) -> None:
     """Refuse a prediction over ``--max-seconds`` (one line); announce a long one on a terminal."""
-    from .cost import format_seconds
+    from ..cost.prediction import format_seconds
 
     limit = _max_seconds(args)
     if limit is not None and predicted > limit:
@@ -229,7 +229,7 @@ def _budget(args: argparse.Namespace, predicted: float, what: str, cheaper: list
 
 def _fewer_digits(predict: Callable[[int], float], digits: int, limit: float | None) -> str:
     """``--digits N (~T)``: the most digits (halving from ``digits``) predicted within ``limit``."""
-    from .cost import format_seconds
+    from ..cost.prediction import format_seconds
 
     if limit is None:
         return ""
@@ -302,7 +302,7 @@ def _args_sigma(p: argparse.ArgumentParser) -> None:
 
 def _sigma_seconds(points: int, certified: bool) -> Callable[[int], float]:
     """Predicted seconds of ``points`` sigmas (and enclosures) at a number of digits."""
-    from .cost import predict_seconds
+    from ..cost.prediction import predict_seconds
 
     def predict(digits: int) -> float:
         one = predict_seconds("sigma", digits=digits)
@@ -323,7 +323,7 @@ def _sigma_budget(args: argparse.Namespace, points: int, digits: int) -> float:
 
 def _model_seconds(models: list, certified: bool, *, sigma: bool = True):
     """Each model's predicted seconds at a number of digits, from its ``cost_hint()``."""
-    from .cost import predict_seconds
+    from ..cost.prediction import predict_seconds
 
     def predict(digits: int) -> list[float]:
         out = []
@@ -341,7 +341,7 @@ def _models_budget(
     args: argparse.Namespace, models: list, digits: int, what: str, *, sigma: bool = True
 ) -> list[float]:
     """Refuse collision models predicted over ``--max-seconds``; each model's prediction."""
-    from .cost import format_seconds
+    from ..cost.prediction import format_seconds
 
     per_model = _model_seconds([m for _, m in models], args.certified, sigma=sigma)
     limit = _max_seconds(args)
@@ -395,7 +395,7 @@ def _cmd_sigma(args: argparse.Namespace) -> int:
 def _sigma_point(shown: tuple[str, str, str], P, digits: int, args, *, single: bool) -> None:
     import time
 
-    from .exponent import sigma, sigma_bounds, sigma_enclosure
+    from ..driven.exponent import sigma, sigma_bounds, sigma_enclosure
 
     start = time.perf_counter()
     text = mpmath.nstr(sigma(P, None, None, digits=digits), digits, strip_zeros=False)
@@ -435,7 +435,7 @@ CERTIFIED_MODELS = (
 
 def _model_wanted(args: argparse.Namespace) -> bool:
     """Whether the options spell a model other than the paper's ``0 <= lam <= 1``."""
-    from .collision import is_law_text
+    from ..collision import is_law_text
 
     if args.angle or args.masses or args.fractions or args.radii or is_law_text(args.r):
         return True
@@ -449,7 +449,7 @@ def _models(args: argparse.Namespace) -> list[tuple[tuple[str, str, str], object
     exactly as they were.  Each point is read by the registry
     (:func:`~cascade_theory.collision.model_from_options`), as ``ct.sigma`` reads it.
     """
-    from .collision import is_law_text, model_from_options
+    from ..collision import is_law_text, model_from_options
 
     if not _model_wanted(args):
         return None
@@ -491,7 +491,7 @@ def _models(args: argparse.Namespace) -> list[tuple[tuple[str, str, str], object
 
 def _model_enclosure(model, digits: int) -> tuple[str, str, str]:
     """``(lower, upper, method)`` of the model's certified enclosure, rounded outward."""
-    from .exponent import sigma_enclosure
+    from ..driven.exponent import sigma_enclosure
 
     enc = sigma_enclosure(model, digits=digits)
     lower = decimal_outward(enc.lower, digits + 5, "down")
@@ -501,7 +501,7 @@ def _model_enclosure(model, digits: int) -> tuple[str, str, str]:
 def _sigma_model_point(shown, model, digits: int, args, *, single: bool) -> None:
     import time
 
-    from .exponent import sigma
+    from ..driven.exponent import sigma
 
     start = time.perf_counter()
     text = mpmath.nstr(sigma(model, digits=digits), digits, strip_zeros=False)
@@ -587,7 +587,7 @@ def _choose(args: argparse.Namespace, exact: float, asymptotic: float | None) ->
 
 
 def _method_cheaper(choices: list[_Choice], predict_exact, digits: int, args) -> list[str]:
-    from .cost import format_seconds
+    from ..cost.prediction import format_seconds
 
     cheaper = []
     if all(c.method == "exact" for c in choices):
@@ -599,8 +599,8 @@ def _method_cheaper(choices: list[_Choice], predict_exact, digits: int, args) ->
 
 
 def _phi_choice(x: str, lam: str, digits: int, args) -> _Choice:
-    from .cost import predict_seconds
-    from .cutoff import check_lam, parse_x
+    from ..cooling.cutoff import check_lam, parse_x
+    from ..cost.prediction import predict_seconds
 
     where = {"x": x, "lam": lam, "digits": digits}
     if _method(args) == "asymptotic":
@@ -615,9 +615,9 @@ def _phi_choice(x: str, lam: str, digits: int, args) -> _Choice:
 
 
 def _cmd_phi(args: argparse.Namespace) -> int:
-    from .cost import predict_seconds
-    from .cutoff import check_lam, parse_x
-    from .params import Params
+    from ..cooling.cutoff import check_lam, parse_x
+    from ..core.params import Params
+    from ..cost.prediction import predict_seconds
 
     P = Params(args.d, 1, _exact_r(args.r))
     exact_1d = P.d == 1 and P.r == 0
@@ -653,7 +653,7 @@ def _cmd_phi(args: argparse.Namespace) -> int:
 
 def _exact_r(text: str):
     """``--r`` read exactly (decimals, ratios and sums such as ``1-1e-50``)."""
-    from .sweep import parse_exact
+    from ..driven.sweep import parse_exact
 
     return parse_exact(text, "r")
 
@@ -664,9 +664,9 @@ def _phi_d_budget(args: argparse.Namespace, xs: list, lams: list, P, digits: int
     ``cutoff_d`` solves once per ``lam`` (cached): a point's prediction is one
     solve for the first ``x`` of its ``lam``, nothing for the others.
     """
-    from .cost import format_seconds, predict_seconds
-    from .cutoff import check_lam
-    from .cutoff_d import MAX_DIGITS_D, check_cutoff_d
+    from ..cooling.cutoff import check_lam
+    from ..cooling.cutoff_d import MAX_DIGITS_D, check_cutoff_d
+    from ..cost.prediction import format_seconds, predict_seconds
 
     if digits > MAX_DIGITS_D:  # the solver's own checks, before the prediction
         raise ParameterError("digits", digits, f"1 <= digits <= {MAX_DIGITS_D} (double precision)")
@@ -692,8 +692,8 @@ def _phi_d_budget(args: argparse.Namespace, xs: list, lams: list, P, digits: int
 def _phi_d_point(x_text: str, lam: str, P, digits: int, as_json: bool, predicted: float) -> None:
     import time
 
-    from .cutoff import parse_x
-    from .cutoff_d import one_minus_phi_d, phi_d
+    from ..cooling.cutoff import parse_x
+    from ..cooling.cutoff_d import one_minus_phi_d, phi_d
 
     x = parse_x(x_text)
     start = time.perf_counter()
@@ -720,7 +720,7 @@ def _phi_d_point(x_text: str, lam: str, P, digits: int, as_json: bool, predicted
 def _phi_point(x_text: str, lam: str, digits: int, as_json: bool, *, single: bool, choice) -> None:
     import time
 
-    from .cutoff import cutoff_series, parse_x
+    from ..cooling.cutoff import cutoff_series, parse_x
 
     if choice.method == "asymptotic":
         _phi_asymptotic_point(x_text, lam, digits, as_json, single=single, choice=choice)
@@ -786,7 +786,7 @@ def _two_digits_up(x) -> str:
 def _phi_asymptotic_point(x_text: str, lam: str, digits: int, as_json: bool, *, single, choice):
     import time
 
-    from .asymptotics import one_minus_phi_asymptotic
+    from ..cooling.asymptotics import one_minus_phi_asymptotic
 
     start = time.perf_counter()
     tail = one_minus_phi_asymptotic(x_text, lam, digits=digits)
@@ -829,8 +829,8 @@ def _args_an(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_an(args: argparse.Namespace) -> int:
-    from .cost import predict_seconds
-    from .cutoff import check_lam
+    from ..cooling.cutoff import check_lam
+    from ..cost.prediction import predict_seconds
 
     digits = _digits(args.digits)
     ns = [_int_arg("n", n) for n in _items(args.n)]
@@ -858,8 +858,8 @@ def _cmd_an(args: argparse.Namespace) -> int:
 def _an_point(n: int, lam: str, digits: int, as_json: bool, choice: _Choice) -> None:
     import time
 
-    from .asymptotics import a_n_asymptotic
-    from .cutoff import a_n
+    from ..cooling.asymptotics import a_n_asymptotic
+    from ..cooling.cutoff import a_n
 
     start = time.perf_counter()
     res = None
@@ -941,8 +941,8 @@ def _args_table(p: argparse.ArgumentParser) -> None:
 def _cmd_table(args: argparse.Namespace) -> int:
     from contextlib import nullcontext
 
-    from .sweep import grid_points, parse_axis
-    from .tables import FORMATS, sigma_table
+    from ..driven.sweep import grid_points, parse_axis
+    from ..outputs.tables import FORMATS, sigma_table
 
     if args.format not in FORMATS:
         raise ParameterError("format", args.format, "one of " + ", ".join(FORMATS))
@@ -979,7 +979,7 @@ def _cmd_table(args: argparse.Namespace) -> int:
 
 def _table_digits(args: argparse.Namespace) -> int:
     """``--digits`` (default 15); past ``MAX_DIGITS`` the refusal gives the predicted time."""
-    from .cost import check_digits_ceiling
+    from ..cost.prediction import check_digits_ceiling
 
     text = args.digits if args.digits is not None else "15"
     return check_digits_ceiling(_int_arg("digits", text))
@@ -998,8 +998,8 @@ def _table_json_supported(args: argparse.Namespace) -> None:
 
 def _write_table(args: argparse.Namespace, table, out: Path | None, timing: dict) -> None:
     """The table as ``--json`` (with ``timing``) or in ``--format``, to ``out`` or stdout."""
-    from .atomic import write_atomic
-    from .tables import render, table_records
+    from ..core.atomic import write_atomic
+    from ..outputs.tables import render, table_records
 
     if args.json:
         record = {"table": table.name, "method": table.method, "certified": args.certified}
@@ -1024,7 +1024,7 @@ def _table_budget(
     if _max_seconds(args) is None and not getattr(args, "json", False):
         if not sys.stderr.isatty():
             return None
-    from .cost import predict_seconds
+    from ..cost.prediction import predict_seconds
 
     cores = workers if workers is not None else (os.cpu_count() or 1)
 
@@ -1042,8 +1042,8 @@ def _table_budget(
 
 def _binary_table(args: argparse.Namespace) -> int:
     """``table --binary-mixtures``: the committed certified table of binary mixtures."""
-    from .atomic import write_atomic
-    from .mixture_table import binary_mixture_table, render_binary_table
+    from ..core.atomic import write_atomic
+    from ..outputs.mixture_table import binary_mixture_table, render_binary_table
 
     given = [f"--{n}" for n in ("d", "lam", "r", "angle", "masses", "fractions", "radii")]
     given = [n for n in given if getattr(args, n[2:]) is not None]
@@ -1068,7 +1068,7 @@ def _model_table(args: argparse.Namespace, digits: int) -> int:
     """``table`` with collision-model options: one row per model, on ``--workers``."""
     from contextlib import nullcontext
 
-    from .tables import model_table
+    from ..outputs.tables import model_table
 
     pairs = _models(args)  # every point validated before any work
     workers = _workers(args.workers)
@@ -1100,7 +1100,7 @@ def _args_tables(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_tables(args: argparse.Namespace) -> int:
-    from .tables import changed_tables, publication_tables, write_tables
+    from ..outputs.tables import changed_tables, publication_tables, write_tables
 
     if not args.write and not Path(args.dir).is_dir():
         raise _UsageError(
@@ -1138,7 +1138,7 @@ def _args_verify(p: argparse.ArgumentParser) -> None:
 
 
 def _checked_claims(quiet: bool) -> list:
-    from .claims import check_all
+    from ..claims import check_all
 
     if quiet:
         return check_all()
@@ -1156,7 +1156,7 @@ def _cmd_verify(args: argparse.Namespace) -> int:
     if args.status:
         claims = [c for c in claims if c.status in args.status]
     if args.markdown:
-        from .claims import ledger_markdown
+        from ..claims import ledger_markdown
 
         sys.stdout.write(ledger_markdown(claims))
     elif args.json:
@@ -1201,7 +1201,7 @@ def _args_prove(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_prove(args: argparse.Namespace) -> int:
-    from .symbolic import prove_all
+    from ..driven.symbolic import prove_all
 
     if args.json:
         results = prove_all()
@@ -1250,9 +1250,9 @@ def _args_docs(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_docs(args: argparse.Namespace) -> int:
-    from .apidoc import api_markdown
-    from .atomic import write_atomic
-    from .claims import check_all, ledger_markdown
+    from ..claims import check_all, ledger_markdown
+    from ..core.atomic import write_atomic
+    from ..outputs.apidoc import api_markdown
 
     files = {
         Path("docs/api.md"): api_markdown(),
@@ -1290,7 +1290,7 @@ _SIMULATION_FIGURE = "the figure of a simulation result (--result DIR/result.jso
 
 
 def _cmd_plot(args: argparse.Namespace) -> int:
-    from .plots import FIGURES
+    from ..outputs.plots import FIGURES
 
     if not args.name and not args.list and (args.out or args.d or args.lam or args.result):
         raise _UsageError(
@@ -1338,7 +1338,7 @@ def _plot_simulation(result_path: str, out: Path) -> list[Path]:
     """Redraw a saved simulation result in the format of ``out``."""
     import json
 
-    from .sim.report import plot_result
+    from ..sim.report import plot_result
 
     try:
         data = json.loads(Path(result_path).read_text(encoding="utf-8"))
@@ -1380,7 +1380,7 @@ def _has_display() -> bool:
 
 
 def _cmd_explore(args: argparse.Namespace) -> int:
-    from .explore import Explorer, MixtureExplorer
+    from ..outputs.explore import Explorer, MixtureExplorer
 
     save = _figure_path(args.save, "save") if args.save else None
     if save is None and not _has_display():
@@ -1435,8 +1435,8 @@ def _as_mapping(result) -> dict:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .sim.run import simulate
-    from .sim.scene import load_scene
+    from ..sim.run import simulate
+    from ..sim.scene import load_scene
 
     scene = load_scene(args.scene)  # validated before anything runs
     _check_figure_name(args.figure)
@@ -1454,7 +1454,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     with bar:
         result = simulate(scene, progress=update)
     if out is not None:
-        from .sim.report import write_result
+        from ..sim.report import write_result
 
         write_result(result, out, figure=args.figure)
     data = _as_mapping(result)
@@ -1475,7 +1475,7 @@ def _check_figure_name(name: str) -> None:
     """``--figure``: a bare file name whose suffix is a figure format (checked before the run)."""
     from pathlib import Path
 
-    from .plots import FORMATS
+    from ..outputs.plots import FORMATS
 
     if Path(name).name != name or Path(name).suffix.lower() not in FORMATS:
         raise ParameterError("figure", name, "a file name ending in " + ", ".join(FORMATS))
@@ -1483,7 +1483,7 @@ def _check_figure_name(name: str) -> None:
 
 def _simulate_replicas(args: argparse.Namespace, scene) -> int:
     """``simulate --replicas N``: independent replicas in parallel, one combined interval."""
-    from .sim.run import MAX_REPLICAS, simulate_ensemble
+    from ..sim.run import MAX_REPLICAS, simulate_ensemble
 
     replicas = _int_arg("replicas", args.replicas)
     if not 2 <= replicas <= MAX_REPLICAS:
@@ -1492,7 +1492,7 @@ def _simulate_replicas(args: argparse.Namespace, scene) -> int:
     out = _out_path(args.out, "out", folder=True)
     data = simulate_ensemble(scene, replicas, workers=workers).combined
     if out is not None:
-        from .atomic import write_atomic
+        from ..core.atomic import write_atomic
 
         write_atomic(out / "ensemble.json", strict_json(data) + "\n")
     print(strict_json(data) if args.json else _ensemble_summary(data))
@@ -1518,7 +1518,7 @@ def _ensemble_summary(data: dict) -> str:
 
 
 def _simulate_budget(args: argparse.Namespace, scene) -> None:
-    from .cost import predict_seconds
+    from ..cost.prediction import predict_seconds
 
     where = {"replicas": getattr(args, "replicas", None), "workers": getattr(args, "workers", None)}
     cheaper = ["a scene with fewer particles or lines, or a shorter duration"]
@@ -1528,7 +1528,7 @@ def _simulate_budget(args: argparse.Namespace, scene) -> None:
 
 
 def _builtin_names() -> set[str]:
-    from .sim.scene import builtin_scenes
+    from ..sim.scene import builtin_scenes
 
     return set(builtin_scenes())
 
@@ -1578,7 +1578,7 @@ def _summary(result: dict) -> str:
 
 
 def _cmd_scenes(args: argparse.Namespace) -> int:
-    from .sim.scene import builtin_scenes, load_scene
+    from ..sim.scene import builtin_scenes, load_scene
 
     for name, _ in sorted(builtin_scenes().items()):
         s = load_scene(name)
@@ -1597,8 +1597,8 @@ def _args_validate(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from .cost import predict_seconds
-    from .sim.report import validate
+    from ..cost.prediction import predict_seconds
+    from ..sim.report import validate
 
     cheaper = [] if args.quick else ["--quick"]
     if not args.quick and _max_seconds(args) is not None:
@@ -1615,7 +1615,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 # -------------------------------------------------------------------- bench ----
 def _args_bench(p: argparse.ArgumentParser) -> None:
-    from .bench import TOPICS
+    from ..cost.bench import TOPICS
 
     p.add_argument(
         "topics", nargs="*", default=[], help=f"topics: {', '.join(TOPICS)} (default all)"
@@ -1632,7 +1632,7 @@ def _args_bench(p: argparse.ArgumentParser) -> None:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from .bench import TOPICS, run_bench, write_report
+    from ..cost.bench import TOPICS, run_bench, write_report
 
     topics = args.topics or list(TOPICS)
     unknown = [t for t in topics if t not in TOPICS]
@@ -1653,7 +1653,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 def _print_bench(rep) -> None:
     from rich.table import Table
 
-    from .bench import (
+    from ..cost.bench import (
         CostCheck,
         GasRate,
         MixtureTiming,
@@ -1714,7 +1714,7 @@ def _print_bench(rep) -> None:
 
 def _print_worst_cost(console, checks: list) -> None:
     """The count within a factor of 2 and the worst ratio predicted/measured of bench cost."""
-    from .bench import worst_cost_check
+    from ..cost.bench import worst_cost_check
 
     if checks:
         w = worst_cost_check(checks)
@@ -1750,7 +1750,7 @@ def _sigma_cells(r) -> tuple:
 
 
 def _sim_line(r) -> str:
-    from .bench import GasRate
+    from ..cost.bench import GasRate
 
     if isinstance(r, GasRate):
         return (

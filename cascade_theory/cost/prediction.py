@@ -9,7 +9,7 @@ time on the calibration machine.
   through the measured points and extrapolated with the slope of the top ones.
 * ``phi``, ``one_minus_phi``, ``a_n``: ``c0 + terms (c1 + a dps^k)``, where
   the terms and working precision come from the evaluation's own plan
-  (:func:`cascade_theory.cutoff.series_plan`, a 30-digit estimate of the
+  (:func:`cascade_theory.cooling.cutoff.series_plan`, a 30-digit estimate of the
   cancellation depth) or, for ``a_n``, are ``n`` and ``digits + 10``.
 * ``*_asymptotic``: the same form in the saddle's product length.
 * ``table``: the points' sigma (and enclosure) over the workers, plus the
@@ -41,7 +41,7 @@ from importlib import resources
 import mpmath
 import numpy as np
 
-from .params import MAX_DIGITS, ParameterError, check_digits
+from ..core.params import MAX_DIGITS, ParameterError, check_digits
 
 __all__ = [
     "CALIBRATION_MODELS",
@@ -471,7 +471,7 @@ def digits_ceiling_text(digits: int, *, factor: float | None = None) -> str:
 
 
 def check_digits_ceiling(digits: object) -> int:
-    """:func:`cascade_theory.params.check_digits`, refusing past the ceiling by predicted time.
+    """:func:`cascade_theory.core.params.check_digits`, refusing past the ceiling by predicted time.
 
     Examples
     --------
@@ -494,7 +494,7 @@ def check_digits_ceiling(digits: object) -> int:
 
 # ------------------------------------------------------------ the kinds ----
 def _series_work(kind: str, params: dict) -> tuple[int, int]:
-    from .cutoff import series_plan
+    from ..cooling.cutoff import series_plan
 
     plan = series_plan(params["x"], params["lam"], kind=kind, digits=params["digits"])
     return plan.terms, plan.working_dps
@@ -502,7 +502,7 @@ def _series_work(kind: str, params: dict) -> tuple[int, int]:
 
 def _saddle_work(params: dict) -> tuple[int, int]:
     """The product length and precision of :func:`asymptotics.one_minus_phi_asymptotic`."""
-    from .cutoff import check_lam, parse_x
+    from ..cooling.cutoff import check_lam, parse_x
 
     digits = check_digits(params["digits"])
     lam = float(check_lam(params["lam"]))
@@ -518,7 +518,7 @@ def _saddle_work(params: dict) -> tuple[int, int]:
 
 def _a_n_work(params: dict) -> tuple[float, int]:
     """Terms of ``a_n``: ``n - 1`` factors of ``(q; q)_(n-1)``, the modular series of (q; q)_oo."""
-    from .cutoff import check_lam
+    from ..cooling.cutoff import check_lam
 
     n = params["n"]
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
@@ -573,7 +573,7 @@ def cascade_work(scene) -> float | None:
 
 
 def _scene_seconds(model: CostModel, scene, factor: float) -> float:
-    from .sim.scene import builtin_scenes, load_scene
+    from ..sim.scene import builtin_scenes, load_scene
 
     work = cascade_work(scene)
     if work is not None and "cascade" in model.sims:
@@ -588,7 +588,7 @@ def _scene_seconds(model: CostModel, scene, factor: float) -> float:
 
 
 def _simulate_seconds(model: CostModel, params: dict, factor: float) -> float:
-    from .sim.scene import load_scene
+    from ..sim.scene import load_scene
 
     scene = params["scene"]
     scene = load_scene(scene) if isinstance(scene, str) else scene
@@ -598,8 +598,8 @@ def _simulate_seconds(model: CostModel, params: dict, factor: float) -> float:
 
 
 def _validate_seconds(model: CostModel, params: dict, factor: float) -> float:
-    from .sim.report import validation_scenes
-    from .sim.scene import load_scene
+    from ..sim.report import validation_scenes
+    from ..sim.scene import load_scene
 
     names = validation_scenes(bool(params.get("quick")))
     scenes = [load_scene(n) for sec in names.values() for n in sec]
@@ -615,7 +615,7 @@ def predict_seconds(kind: str, *, factor: float | None = None, **params) -> floa
         ``sigma``, ``enclosure`` (``digits``, and ``model``: a collision model,
         predicted from its :meth:`~cascade_theory.collision.CollisionModel.cost_hint`;
         the paper's sigma(3, 1, 0) law without it); ``phi_d`` (``d``: one solve
-        of :mod:`cascade_theory.cutoff_d`); ``phi``, ``one_minus_phi``,
+        of :mod:`cascade_theory.cooling.cutoff_d`); ``phi``, ``one_minus_phi``,
         ``one_minus_phi_asymptotic`` (``x``, ``lam``, ``digits``); ``a_n``,
         ``a_n_asymptotic`` (``n``, ``lam``, ``digits``); ``table`` (``points``,
         ``digits``, ``certified``, ``workers``); ``simulate`` (``scene``: a
@@ -652,7 +652,7 @@ def predict_seconds(kind: str, *, factor: float | None = None, **params) -> floa
             return model.predict_model(kind, hint, params["digits"], factor=factor)
         return model.predict(kind, params["digits"], factor=factor)
     if kind == "phi_d":
-        from .params import exact
+        from ..core.params import exact
 
         return model.phi_d["1" if exact(params["d"], "d") == 1 else "d"] * factor
     if kind in ("phi", "one_minus_phi"):
@@ -792,8 +792,8 @@ def relative_time(fn: Callable[[], object], reference: float) -> float:
 
 
 def _calibrate_sigma(reference: float) -> dict:
-    from .exponent import sigma, sigma_enclosure
-    from .params import Params
+    from ..core.params import Params
+    from ..driven.exponent import sigma, sigma_enclosure
 
     P = Params(3, 1, 0)
     kinds: dict[str, dict[str, list]] = {
@@ -809,8 +809,8 @@ def _calibrate_sigma(reference: float) -> dict:
 
 
 def _calibrate_terms(reference: float) -> dict:
-    from .asymptotics import one_minus_phi_asymptotic
-    from .cutoff import a_n, cutoff_series
+    from ..cooling.asymptotics import one_minus_phi_asymptotic
+    from ..cooling.cutoff import a_n, cutoff_series
 
     series = []
     for kind, x, lam, digits in CALIBRATION_SERIES:
@@ -836,8 +836,8 @@ def _calibrate_terms(reference: float) -> dict:
 
 
 def _calibrate_rates(sigma_60: float, reference: float) -> dict:
-    from .sim.scene import builtin_scenes, load_scene
-    from .sweep import grid_points, sweep_sigma
+    from ..driven.sweep import grid_points, sweep_sigma
+    from ..sim.scene import builtin_scenes, load_scene
 
     points = grid_points([2, 3, 4, 5], [0, "0.5", 1], [0, "0.3", "0.6", "0.9"])  # bench's grid
     one = relative_time(partial(sweep_sigma, points, digits=60, workers=1), reference)
@@ -861,8 +861,8 @@ def _calibrate_cascade(reference: float) -> dict:
     """The quick cascade scene at several sizes: ``[lines, v_min, seconds]`` and the fit."""
     import dataclasses
 
-    from .sim.run import simulate
-    from .sim.scene import load_scene
+    from ..sim.run import simulate
+    from ..sim.scene import load_scene
 
     name, sizes = CALIBRATION_CASCADE
     scene = load_scene(name)
@@ -927,9 +927,9 @@ def calibrate(path=None) -> dict:
     ``calibrate("cascade_theory/data/cost.json")`` (from the repository's root)
     re-calibrates the package's data (docs/cost.md).
     """
-    from .atomic import write_atomic
-    from .exponent import sigma
-    from .params import Params
+    from ..core.atomic import write_atomic
+    from ..core.params import Params
+    from ..driven.exponent import sigma
 
     reference = reference_time()
     kinds, terms = _calibrate_grids(reference)
@@ -955,7 +955,7 @@ def calibrate(path=None) -> dict:
 
 # ------------------------------------------------- the collision models ----
 MODELS_COMMAND = (
-    'python -c "from cascade_theory.cost import calibrate_models; '
+    'python -c "from cascade_theory.cost.prediction import calibrate_models; '
     "calibrate_models('cascade_theory/data/cost_models.json')\""
 )
 """The command that measures ``data/cost_models.json`` (from the repository's root)."""
@@ -994,8 +994,8 @@ def calibration_model(path: str, count: int = 1):
     >>> calibration_model("species", 3).cost_hint()
     CostHint(path='species', size=9)
     """
-    from . import collision as c
-    from .collision.species import SpeciesMixture
+    from .. import collision as c
+    from ..collision.species import SpeciesMixture
 
     if path == "mixture":
         rs = ("0.2", "0.8", "0.5", "0.35", "0.65")[:count]
@@ -1031,7 +1031,7 @@ def model_runs(path: str, count: int, digits: int) -> dict[str, Callable[[], obj
     >>> sorted(model_runs("uniform", 1, 15))
     ['enclosure', 'sigma']
     """
-    from .exponent import sigma, sigma_enclosure, sigma_species_certified
+    from ..driven.exponent import sigma, sigma_enclosure, sigma_species_certified
 
     model = calibration_model(path, count)
     runs: dict[str, Callable[[], object]] = {"sigma": partial(sigma, model, digits=digits)}
@@ -1044,7 +1044,7 @@ def model_runs(path: str, count: int, digits: int) -> dict[str, Callable[[], obj
 
 def phi_d_run(d: object, lam: object, r: object) -> Callable[[], object]:
     """One cold ``phi --d D`` point: ``phi_d`` and ``1 - phi_d`` with the solver's cache cleared."""
-    from . import cutoff_d
+    from ..cooling import cutoff_d
 
     def run() -> None:
         cutoff_d.clear_solutions()  # a solve, not a cache hit
@@ -1110,7 +1110,7 @@ def calibrate_models(path=None) -> dict:
     Each time is :func:`measure` in units of the reference (:func:`_family_time`;
     ``cutoff_d`` cold, its cache cleared before each run, in the same way).
     """
-    from .atomic import write_atomic
+    from ..core.atomic import write_atomic
 
     reference = reference_time()
     rows: dict = {}

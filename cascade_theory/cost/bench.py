@@ -23,9 +23,9 @@ from pathlib import Path
 
 import mpmath
 
-from .exponent import Equation, sigma, sigma_enclosure
-from .params import ParameterError, Params, check_digits
-from .precision import to_mpf
+from ..core.params import ParameterError, Params, check_digits
+from ..core.precision import to_mpf
+from ..driven.exponent import Equation, sigma, sigma_enclosure
 
 __all__ = [
     "MODEL_DIGITS",
@@ -240,7 +240,7 @@ def best_time(fn: Callable[[], object], *, repeat: int = 3, min_time: float = 0.
     >>> best_time(lambda: sum(range(100)), repeat=2, min_time=0.001) > 0
     True
     """
-    from .cost import best_time as timed
+    from .prediction import best_time as timed
 
     fn()  # warm-up
     return timed(fn, repeat, min_time)
@@ -262,7 +262,7 @@ def _interleaved(runs: dict[str, Callable[[], object]], rounds: int) -> dict[str
     >>> sorted(t), all(v > 0 for v in t.values())
     (['a', 'b'], True)
     """
-    from .cost import best_time as timed
+    from .prediction import best_time as timed
 
     for fn in runs.values():
         fn()  # warm-up
@@ -377,7 +377,7 @@ def bench_mixture(digits: int = 50, *, repeat: int = 3) -> list[MixtureTiming]:
     >>> row.quantity, row.digits
     ('two_species_sigma', 15)
     """
-    from .collision.species import SpeciesMixture
+    from ..collision.species import SpeciesMixture
 
     check_digits(digits)
     rs = [f"0.{i}7" for i in range(5)]
@@ -423,7 +423,7 @@ def bench_phi(
 
 def _phi_at(digits: int, repeat: int, min_time: float) -> list[PhiTiming]:
     """phi(1), 1 - phi(2^-10) and a_n (n = 1, 100, 500; lam = 1, 0.01) at ``digits``."""
-    from .cutoff import a_n, cutoff_series
+    from ..cooling.cutoff import a_n, cutoff_series
 
     time_it = partial(best_time, repeat=repeat, min_time=min_time)
     rows = []
@@ -451,7 +451,7 @@ def _phi_at(digits: int, repeat: int, min_time: float) -> list[PhiTiming]:
 
 def _phi_vs_x(k: int, repeat: int, min_time: float) -> PhiVsX:
     """1 - phi(2^-k) at 15 digits: time, chosen precision and the need depth + digits."""
-    from .cutoff import cutoff_series
+    from ..cooling.cutoff import cutoff_series
 
     x = f"2^-{k}"
     run = partial(cutoff_series, x, 1, kind="one_minus_phi", digits=15)
@@ -488,7 +488,7 @@ def bench_sweep(digits: int = 60, *, quick: bool = False) -> list[SweepTiming]:
     """
     from concurrent.futures import ProcessPoolExecutor
 
-    from .sweep import grid_points, ignore_sigint, sweep_sigma
+    from ..driven.sweep import grid_points, ignore_sigint, sweep_sigma
 
     check_digits(digits)
     points = grid_points([2, 3, 4, 5], [0, "0.5", 1], [0, "0.3", "0.6", "0.9"])
@@ -540,7 +540,7 @@ def bench_dask(digits: int = 1000, *, processes: bool = True) -> list[SweepTimin
     >>> rows[0].skipped if "distributed" not in sys.modules else [r.workers for r in rows]
     [1, 2, 2, 2]
     """
-    from .sweep import grid_points, sweep_sigma
+    from ..driven.sweep import grid_points, sweep_sigma
 
     try:
         from distributed import Client, LocalCluster
@@ -648,7 +648,7 @@ def _gas_rate(lam: float, name: str, quick: bool) -> GasRate:
     """Collisions per second of the gas DSMC on a developed tail, and of plain rejection."""
     import math
 
-    from .sim.gas import GasState, plain_rejection_rate, run_gas_until
+    from ..sim.gas import GasState, plain_rejection_rate, run_gas_until
 
     n = 20000 if quick else 100000
     inj = {"kind": "lottery", "rate": 1e-3}
@@ -676,8 +676,8 @@ def _sim_error(
     model: str, scene: str, key: str, work: float, injection_rate: float | None = None, **extra
 ) -> list[SimError]:
     """The scene with ``[scene] key = work``: its 95% half-width and error (none if no fit)."""
-    from .sim.run import simulate
-    from .sim.scene import load_scene, scene_from_dict
+    from ..sim.run import simulate
+    from ..sim.scene import load_scene, scene_from_dict
 
     base = load_scene(scene).as_dict()
     table = {**base, "scene": {**base["scene"], key: work, **extra}}
@@ -695,8 +695,8 @@ def _sim_error(
 
 def _cost_cases(quick: bool) -> list[tuple[str, str, dict, Callable[[], object]]]:
     """``(kind, where, prediction parameters, run)`` over the grids of the other topics."""
-    from .asymptotics import a_n_asymptotic, one_minus_phi_asymptotic
-    from .cutoff import a_n, cutoff_series
+    from ..cooling.asymptotics import a_n_asymptotic, one_minus_phi_asymptotic
+    from ..cooling.cutoff import a_n, cutoff_series
 
     P = Params(3, 1, 0)
     digits = (15, 50, 200) if quick else (15, 50, 200, 1000)
@@ -739,7 +739,13 @@ def _model_cases(quick: bool) -> list[tuple[str, str, dict, Callable[[], object]
 
     Quick: only the families predicted under 0.1 s on the calibration machine.
     """
-    from .cost import CALIBRATION_MODELS, calibration_model, model_runs, phi_d_run, predict_seconds
+    from .prediction import (
+        CALIBRATION_MODELS,
+        calibration_model,
+        model_runs,
+        phi_d_run,
+        predict_seconds,
+    )
 
     cases = []
     for path in CALIBRATION_MODELS:
@@ -772,7 +778,7 @@ def worst_cost_check(rows: Sequence[CostCheck]) -> CostCheck:
 
 
 def _table_cases() -> list[tuple[str, str, dict, Callable[[], object]]]:
-    from .sweep import grid_points, sweep_sigma
+    from ..driven.sweep import grid_points, sweep_sigma
 
     points = grid_points([2, 3, 4, 5], [0, "0.5", 1], [0, "0.3", "0.6", "0.9"])
     return [
@@ -798,13 +804,13 @@ def bench_cost(*, quick: bool = False) -> list[CostCheck]:
 
     Examples
     --------
-    >>> rows = [r for r in bench_cost(quick=True) if r.kind == "sigma"]
-    >>> [r.digits for r in rows]
+    >>> rows = bench_cost(quick=True)
+    >>> [r.digits for r in rows if r.kind == "sigma" and r.where == "3, 1, 0"]
     [15, 50, 200]
     """
-    from .cost import load_model, measure, predict_seconds, reference_time
-    from .sim.run import simulate
-    from .sim.scene import load_scene
+    from ..sim.run import simulate
+    from ..sim.scene import load_scene
+    from .prediction import load_model, measure, predict_seconds, reference_time
 
     calibrated = load_model().reference_seconds
     rows = []
@@ -1060,7 +1066,7 @@ def _md_cost(rep: BenchReport) -> list[str]:
     lines = [
         "## The cost model: predicted against measured",
         "",
-        "`cascade_theory.cost.predict_seconds` before each run, against the run's time "
+        "`cascade_theory.cost.prediction.predict_seconds` before each run, against the run's time "
         f"(docs/cost.md). Within a factor of 2: {inside} of {len(rows)} rows; the worst is "
         f"{worst.kind} ({worst.where}, {worst.digits} digits) at {worst.ratio:.2f}.",
         "",
@@ -1101,7 +1107,7 @@ def render_markdown(rep: BenchReport) -> str:
 
 
 def _fig_sigma(rep: BenchReport, folder: Path) -> list[Path]:
-    from .plots import figure, save
+    from ..outputs.plots import figure, save
 
     sig = rep.of(SigmaTiming)
     if not sig:
@@ -1121,7 +1127,7 @@ def _fig_sigma(rep: BenchReport, folder: Path) -> list[Path]:
 
 
 def _fig_phi_vs_x(rep: BenchReport, folder: Path) -> list[Path]:
-    from .plots import figure, save
+    from ..outputs.plots import figure, save
 
     vx = rep.of(PhiVsX)
     if not vx:
@@ -1141,7 +1147,7 @@ def _fig_phi_vs_x(rep: BenchReport, folder: Path) -> list[Path]:
 
 
 def _fig_phi(rep: BenchReport, folder: Path) -> list[Path]:
-    from .plots import figure, save
+    from ..outputs.plots import figure, save
 
     rows = rep.of(PhiTiming)
     if not rows:
@@ -1172,7 +1178,7 @@ def _fig_phi(rep: BenchReport, folder: Path) -> list[Path]:
 def _fig_sim(rep: BenchReport, folder: Path) -> list[Path]:
     import numpy as np
 
-    from .plots import figure, save
+    from ..outputs.plots import figure, save
 
     se = rep.of(SimError)
     if not se:
@@ -1210,7 +1216,7 @@ def write_report(rep: BenchReport, path: str | Path) -> Path:
     >>> out.read_text().splitlines()[0]
     '# What accuracy costs'
     """
-    from .atomic import write_atomic
+    from ..core.atomic import write_atomic
 
     path = Path(path)
     draw_figures(rep, path.parent / "figures" / "accuracy-cost")

@@ -31,8 +31,8 @@ from fractions import Fraction
 
 import mpmath
 
-from .collision import PaperModel, collision_symbols, stretching_expressions
-from .precision import VerificationError
+from ..collision import PaperModel, collision_symbols, stretching_expressions
+from ..core.precision import VerificationError
 
 __all__ = [
     "PROOF_STATUSES",
@@ -389,7 +389,7 @@ def certified_ms_sign(
     ``M_s`` comes from the collision model (``model.m_s_arb``; the paper's by
     default), the one definition of Eq. (sp).
 
-    Raises :class:`~cascade_theory.precision.VerificationError` if the ball
+    Raises :class:`~cascade_theory.core.precision.VerificationError` if the ball
     contains zero and the point is not one where ``M_s`` vanishes exactly.
 
     Examples
@@ -400,7 +400,7 @@ def certified_ms_sign(
     >>> certified_ms_sign(F(3, 2), F(1, 10**4), F(1, 2))  # grazing: M_s ~ (1-p)^s mu^(s/2) > 0
     1
     """
-    from .precision import arb_workdps, to_arb
+    from ..core.precision import arb_workdps, to_arb
 
     if mu == 0 or p == 1 or (mu == 1 and p == 0):
         return 0  # alpha, beta in {0, 1} with alpha + beta = 1: M_s = 0 exactly
@@ -485,7 +485,7 @@ def ms_sign_change_mu(s: float, p: float, *, model=PaperModel) -> float:
     0.147345
     """
     if not (1 < s < 2 and 0 < p < 1):
-        from .params import ParameterError
+        from ..core.params import ParameterError
 
         name, value = ("s", s) if not 1 < s < 2 else ("p", p)
         raise ParameterError(name, value, "1 < s < 2 and 0 < p < 1")
@@ -547,8 +547,8 @@ def _beta_fn(x, y):
 
 def _quadrature_vs_main() -> tuple[mpmath.mpf, list[str]]:
     """Independent numerical check: quadrature of Eq. (root) against the 2F1 form, 50 digits."""
+    from ..core.precision import to_mpf
     from .exponent import root_function, root_function_quad
-    from .precision import to_mpf
 
     rng = random.Random(20261213)
     worst = mpmath.mpf(0)

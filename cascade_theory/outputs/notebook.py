@@ -14,7 +14,7 @@ raise an :class:`ImportError` that names ``pip install ".[notebook]"``.
 
 Examples
 --------
->>> from cascade_theory.exponent import sigma_enclosure
+>>> from cascade_theory.driven.exponent import sigma_enclosure
 >>> enc = sigma_enclosure(2, 1, 0, digits=12)
 >>> "4.149219166" in enclosure_html(enc)  # angular quadrature of Eq. (root): 4.1492191666194
 True
@@ -33,7 +33,7 @@ from typing import Any
 
 import mpmath
 
-from .params import ParameterError
+from ..core.params import ParameterError
 
 __all__ = [
     "NOTEBOOK_EXTRA",
@@ -101,7 +101,7 @@ def _html_table(headers: Sequence[str], rows: Iterable[Sequence[object]], captio
 
 
 def _footer(text: str) -> str:
-    from . import __version__
+    from .. import __version__
 
     return (
         f'<p style="font-size:80%;color:#57606a">cascade_theory {_e(__version__)}: {_e(text)}</p>'
@@ -110,14 +110,14 @@ def _footer(text: str) -> str:
 
 # ------------------------------------------------------------------ tables ----
 def table_html(table) -> str:
-    """A :class:`~cascade_theory.tables.Table` as HTML: caption, headers, rows, method.
+    """A :class:`~cascade_theory.outputs.tables.Table` as HTML: caption, headers, rows, method.
 
     A certified table adds the columns ``lower`` and ``upper`` (its proved
     enclosures, rounded outward), as its CSV does.
 
     Examples
     --------
-    >>> from cascade_theory.tables import Table
+    >>> from cascade_theory.outputs.tables import Table
     >>> t = Table("t", "A caption.", "a method", ("$n$",), ("n",), (("1",), ("{x}",)))
     >>> print(table_html(t)[:60])
     <div><table style="border-collapse:collapse;font-size:90%"><
@@ -155,7 +155,7 @@ def table_to_pandas(table, *, exact: bool = False):
 
     Parameters
     ----------
-    table : cascade_theory.tables.Table
+    table : cascade_theory.outputs.tables.Table
         The table.
     exact : bool
         ``False``: float64 columns (a text cell such as ``diverges`` becomes NaN);
@@ -169,7 +169,7 @@ def table_to_pandas(table, *, exact: bool = False):
 
     Examples
     --------
-    >>> from cascade_theory.tables import Table
+    >>> from cascade_theory.outputs.tables import Table
     >>> t = Table("t", "A caption.", "a method", ("$n$",), ("n",), (("1/4",), ("{x}",)))
     >>> table_to_pandas(t)["n"].tolist()
     [0.25, nan]
@@ -185,7 +185,7 @@ def table_to_pandas(table, *, exact: bool = False):
 
 
 def sweep_to_pandas(rows: Sequence[Mapping[str, str]], *, exact: bool = False):
-    """The rows of :func:`~cascade_theory.sweep.sweep_sigma` as a DataFrame.
+    """The rows of :func:`~cascade_theory.driven.sweep.sweep_sigma` as a DataFrame.
 
     Columns ``d``, ``lam``, ``r``, ``sigma`` (and ``certified``, the proved
     digits, with ``lower``, ``upper`` for a certified sweep); float64, or the
@@ -204,7 +204,7 @@ def sweep_to_pandas(rows: Sequence[Mapping[str, str]], *, exact: bool = False):
 # --------------------------------------------------------------- enclosure ----
 def _bounds(enc) -> tuple[str, str]:
     """The enclosure's ends as decimals rounded outward, ``digits + 3`` significant digits."""
-    from .precision import decimal_outward
+    from ..core.precision import decimal_outward
 
     n = int(enc.digits) + 3
     return decimal_outward(enc.lower, n, "down"), decimal_outward(enc.upper, n, "up")
@@ -221,7 +221,7 @@ def enclosure_html(enc) -> str:
 
     Examples
     --------
-    >>> from cascade_theory.exponent import sigma_enclosure
+    >>> from cascade_theory.driven.exponent import sigma_enclosure
     >>> "Arb" in enclosure_html(sigma_enclosure(3, 1, 0, digits=10))
     True
     """
@@ -240,7 +240,7 @@ def enclosure_latex(enc) -> str:
 
     Examples
     --------
-    >>> from cascade_theory.exponent import sigma_enclosure
+    >>> from cascade_theory.driven.exponent import sigma_enclosure
     >>> enclosure_latex(sigma_enclosure(1, 1, 0, digits=5))  # Eq. (sigma-1d): sigma = 3
     '$\\sigma \\in [3, 3]$'
     """
@@ -401,7 +401,7 @@ def sim_figure_png(result) -> bytes | None:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from .sim.observe import density
+    from ..sim.observe import density
 
     hist = _get(result, "histogram")
     if not hist:

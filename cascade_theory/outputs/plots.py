@@ -36,7 +36,7 @@ def plot_ms_sign_map(path: str | Path, ps=(0.05, 0.25, 0.5), n_s: int = 60) -> P
     """Map of the sign of ``M_s(mu, p)`` for ``1 < s < 2`` (Sec. IV B).
 
     Draws, for each ``p``, the impact ``mu*(s)`` where ``M_s`` changes sign
-    (:func:`~cascade_theory.symbolic.ms_sign_change_mu`): ``M_s > 0`` below the
+    (:func:`~cascade_theory.driven.symbolic.ms_sign_change_mu`): ``M_s > 0`` below the
     curve (grazing impacts), ``M_s < 0`` above (head-on).  The ``mu`` axis is
     logarithmic because the positive region shrinks like ``c^(2/(2-s))``.
 
@@ -47,7 +47,7 @@ def plot_ms_sign_map(path: str | Path, ps=(0.05, 0.25, 0.5), n_s: int = 60) -> P
     >>> out.stat().st_size > 0
     True
     """
-    from .symbolic import ms_sign_change_mu
+    from ..driven.symbolic import ms_sign_change_mu
 
     path = Path(path)
     s_grid = np.linspace(1.02, 1.95, n_s)
@@ -65,7 +65,7 @@ def plot_ms_sign_map(path: str | Path, ps=(0.05, 0.25, 0.5), n_s: int = 60) -> P
 def plot_phi(path: str | Path, lams=("1/2", "1"), n_x: int = 120) -> Path:
     """The scaling function ``phi(x)`` for ``lam = 1/2`` (dashed) and ``lam = 1`` (solid).
 
-    The paper's Fig. (phix); values from :func:`~cascade_theory.cutoff.phi` at 10 digits.
+    The paper's Fig. (phix); values from :func:`~cascade_theory.cooling.cutoff.phi` at 10 digits.
 
     Examples
     --------
@@ -74,7 +74,7 @@ def plot_phi(path: str | Path, lams=("1/2", "1"), n_x: int = 120) -> Path:
     >>> out.stat().st_size > 0
     True
     """
-    from .cutoff import phi
+    from ..cooling.cutoff import phi
 
     path = Path(path)
     xs = np.linspace(0, 8, n_x)
@@ -91,7 +91,7 @@ def plot_phi(path: str | Path, lams=("1/2", "1"), n_x: int = 120) -> Path:
 def plot_lognormal(path: str | Path, ks=(5, 10, 20, 30, 40, 60, 80, 100, 140, 200)) -> Path:
     """``-ln(1 - phi)`` against ``(ln 1/x)^2`` for ``lam = 1``, with the two asymptotes.
 
-    Exact values (:func:`~cascade_theory.cutoff.one_minus_phi`, 8 digits) down to
+    Exact values (:func:`~cascade_theory.cooling.cutoff.one_minus_phi`, 8 digits) down to
     ``x = 2^-200``; the lines are ``C w^2`` (``C = (2 ln 2)^-1``, derived) and the
     paper's ``(C/4) w^2``; the saddle-point form is dotted.
 
@@ -104,8 +104,8 @@ def plot_lognormal(path: str | Path, ks=(5, 10, 20, 30, 40, 60, 80, 100, 140, 20
     """
     import mpmath
 
-    from .asymptotics import one_minus_phi_saddle
-    from .cutoff import one_minus_phi
+    from ..cooling.asymptotics import one_minus_phi_saddle
+    from ..cooling.cutoff import one_minus_phi
 
     path = Path(path)
     C = 1 / (2 * np.log(2))
@@ -127,7 +127,7 @@ def plot_sigma_vs_r(path: str | Path, n_r: int = 60, ds=(3, 2), lams=(1, 0)) -> 
     """Sigma against r for each ``(d, lam)`` (default the paper's Fig. sigma: d = 2, 3; lam = 0, 1).
 
     Each curve sits in its band ``d + 1 + lam <= sigma <= d + 2 + lam`` (shaded);
-    values from :func:`~cascade_theory.exponent.sigma` at 15 digits.  ``ds`` and
+    values from :func:`~cascade_theory.driven.exponent.sigma` at 15 digits.  ``ds`` and
     ``lams`` are lists of exact numbers (strings are decimals).
 
     Examples
@@ -142,8 +142,8 @@ def plot_sigma_vs_r(path: str | Path, n_r: int = 60, ds=(3, 2), lams=(1, 0)) -> 
     """
     from fractions import Fraction
 
-    from .exponent import sigma
-    from .params import Params
+    from ..core.params import Params
+    from ..driven.exponent import sigma
 
     path = Path(path)
     rs = [Fraction(k, n_r) * Fraction(99, 100) for k in range(n_r + 1)]
