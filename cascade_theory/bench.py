@@ -798,8 +798,8 @@ def bench_cost(*, quick: bool = False) -> list[CostCheck]:
 
     Examples
     --------
-    >>> rows = [r for r in bench_cost(quick=True) if r.kind == "sigma"]
-    >>> [r.digits for r in rows]
+    >>> rows = bench_cost(quick=True)
+    >>> [r.digits for r in rows if r.kind == "sigma" and r.where == "3, 1, 0"]
     [15, 50, 200]
     """
     from .cost import load_model, measure, predict_seconds, reference_time
