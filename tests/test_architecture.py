@@ -172,3 +172,87 @@ def test_no_function_over_60_lines_unless_a_numba_kernel_says_why():
                 if not ("numba" in near and "60 lines" in near):
                     long.append(f"{path.name}:{node.name} ({code_length(node)} lines)")
     assert long == []
+
+
+# ---------------------------------------------------------------- layers ----
+LAYERS = ("core", "collision", "driven", "cooling", "sim", "claims", "outputs", "cost", "cli")
+"""The folders from the ground up: a folder imports only from the folders before it.
+
+core (parameters, precision, double-precision starts, atomic writes, figure files) stands
+on nothing; the collision models on the core; the driven state (Eq. (main)'s solver, its
+proofs) on the models; the cooling state on the driven one (phi_d needs sigma); the
+simulations on the theory they are measured against; the claims on all of that; the
+outputs (tables, figures, notebook displays, the explorer) on what they show; the cost
+model and its benchmarks on what they time; the command line on everything."""
+DISPLAY_HOOKS = {"_repr_html_", "_repr_latex_", "_repr_png_", "to_pandas"}
+"""Jupyter's display protocol: an object of a lower folder may render itself through the
+outputs (cascade_theory.outputs.notebook), lazily, inside these methods only."""
+
+
+def layer(module: str) -> str | None:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 and parts[1] in LAYERS else None
+
+
+def located_imports():
+    """Yield (importer, imported module, enclosing function or None) for the package."""
+    for path in sorted(PACKAGE.rglob("*.py")):
+        module = module_name(path)
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        stack: list[str] = []
+
+        def visit(node, module=module, path=path, stack=stack):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                stack.append(node.name)
+            if isinstance(node, ast.ImportFrom):
+                target = resolve(module, path.name == "__init__.py", node)
+                for alias in node.names:
+                    name = f"{target}.{alias.name}"
+                    yield module, name if name in MODULES else target, stack[-1] if stack else None
+            elif isinstance(node, ast.Import):
+                for alias in node.names:
+                    yield module, alias.name, stack[-1] if stack else None
+            for child in ast.iter_child_nodes(node):
+                yield from visit(child)
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                stack.pop()
+
+        yield from visit(tree)
+
+
+def layer_violations(rows) -> list[str]:
+    bad = []
+    for importer, target, function in rows:
+        a, b = layer(importer), layer(target)
+        if a is None or b is None or a == b or not target.startswith("cascade_theory"):
+            continue
+        if LAYERS.index(b) < LAYERS.index(a):
+            continue
+        if b == "outputs" and function in DISPLAY_HOOKS:
+            continue
+        bad.append(f"{importer} ({a}) imports {target} ({b}) in {function or 'the module'}")
+    return bad
+
+
+def test_folders_import_only_the_folders_below():
+    assert layer_violations(located_imports()) == []
+
+
+def test_the_layer_rule_has_power():
+    # an upward import, a display hook and a lawful downward import, built by hand
+    rows = [
+        ("cascade_theory.driven.exponent", "cascade_theory.sim.run", "sigma"),
+        ("cascade_theory.driven.exponent", "cascade_theory.outputs.notebook", "_repr_html_"),
+        ("cascade_theory.driven.exponent", "cascade_theory.outputs.notebook", "sigma"),
+        ("cascade_theory.sim.run", "cascade_theory.driven.exponent", None),
+    ]
+    assert len(layer_violations(rows)) == 2
+    assert sum(1 for row in located_imports() if layer(row[0]) == "cli") > 10
+
+
+def test_every_module_lives_in_a_folder():
+    """Only the package's face and its entry point stand at the top: the rest is in folders."""
+    top = sorted(p.name for p in PACKAGE.glob("*.py"))
+    assert top == ["__init__.py", "__main__.py"]
+    folders = {p.name for p in PACKAGE.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
+    assert folders == set(LAYERS)

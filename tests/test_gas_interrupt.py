@@ -23,7 +23,7 @@ import pytest
 from cascade_theory.collision import PaperModel, RandomRestitutionModel, UniformLaw
 from cascade_theory.collision.species import SpeciesMixture
 from cascade_theory.sim import gas
-from cascade_theory.sim.gas import GasState, run_gas_until
+from cascade_theory.sim.gas import GasState, kernels, run_gas_until
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -56,13 +56,13 @@ def strict_loads(text: str):
 
 READY = """
 import pathlib, sys
-from cascade_theory.sim import gas
-_until = gas.run_gas_until
+from cascade_theory.sim.gas import runner  # the engine calls its own name
+_until = runner.run_gas_until
 def _marked(*args, **kwargs):  # gas.run's first call is warm_up's tiny gas: once it returns,
     out = _until(*args, **kwargs)  # the kernel is compiled and the measured run comes next
     pathlib.Path("ready").touch()
     return out
-gas.run_gas_until = _marked
+runner.run_gas_until = _marked
 """
 
 
@@ -179,9 +179,9 @@ def test_a_paused_call_leaves_a_consistent_gas_before_t_stop():
     carry = np.zeros(3)
     args = (*s.classes, s.lam, s.c_lam, s.p, 0.0, 1e9 * s.tau0, 1, 0.01 / s.tau0, 0.0, 1e300)
     k = s.kinetics
-    t = gas._run(s.x, s.d, *args, s.acc, np.zeros(2), np.zeros(2), k.law_kind, k.law_par,
+    t = kernels.run_kernel(s.x, s.d, *args, s.acc, np.zeros(2), np.zeros(2), k.law_kind, k.law_par,
                  k.masses, k.rate_f, carry, 5000)  # fmt: skip
     s.t = t
-    assert 0 < t < 1e9 * s.tau0 and carry[gas.CARRY_PAUSED] == 1.0
-    assert s.candidates + s.acc[gas.ACC_INJECTIONS] == 5000
+    assert 0 < t < 1e9 * s.tau0 and carry[kernels.CARRY_PAUSED] == 1.0
+    assert s.candidates + s.acc[kernels.ACC_INJECTIONS] == 5000
     assert s.ledger_error() < 1e-12

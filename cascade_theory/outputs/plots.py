@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .figure_io import FORMATS, figure, pyplot, save
+from ..core.figure_io import FORMATS, figure, pyplot, save
 from .plots_cooling import (
     plot_phi_d_large_x,
     plot_phi_d_prefactor,

@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from ..cooling import cutoff_d as cd
+from ..core.figure_io import pyplot, save
 from ..core.params import exact
-from .figure_io import pyplot, save
 
 __all__ = [
     "plot_phi_d_large_x",

@@ -461,7 +461,7 @@ def _engine_fit(points: list[Point]) -> dict | None:
 
 def plot_convergence(data: dict, path) -> object:
     """Figure: local exponent minus Eq. (main) against V/v0, with the fitted approach."""
-    from ..outputs.plots import pyplot, save
+    from ..core.figure_io import pyplot, save
 
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.5))

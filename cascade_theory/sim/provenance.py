@@ -7,12 +7,12 @@ is now: the ledger marks evidence stale when the simulation code, the
 collision rule or a scene file changed since the evidence was produced.
 
 The code hash is the SHA-256 of the source files the engines execute: every
-module of :mod:`cascade_theory.sim` and, of :mod:`cascade_theory.collision`, the
-rule, its averages and the paper's model (sorted by name, each prefixed by
-its name); the engines call only the paper model's own methods, not those of
-the abstract base.  A new collision model in its own file does not make the
-paper's evidence stale; a change to anything the engines run does.  A scene hash is
-the SHA-256 of the scene file's bytes.
+module of :mod:`cascade_theory.sim` (subfolders included) and, of
+:mod:`cascade_theory.collision`, the rule, its averages and the paper's model
+(sorted by path, each prefixed by its path); the engines call only the paper
+model's own methods, not those of the abstract base.  A new collision model in its
+own file does not make the paper's evidence stale; a change to anything the engines
+run does.  A scene hash is the SHA-256 of the scene file's bytes.
 """
 
 from __future__ import annotations
@@ -29,8 +29,21 @@ _CODE_FILES = {  # package -> the files that count (None: every module)
 }
 
 
+def _sources(folder, prefix: str = ""):
+    """``(relative name, file)`` of every ``.py`` file under ``folder``, subfolders included."""
+    for f in folder.iterdir():
+        if f.is_dir() and f.name != "__pycache__":
+            yield from _sources(f, f"{prefix}{f.name}/")
+        elif f.name.endswith(".py"):
+            yield f"{prefix}{f.name}", f
+
+
 def code_hash() -> str:
     """SHA-256 over the sources of the simulation and collision packages.
+
+    Every module of :mod:`cascade_theory.sim`, its subpackages (the gas engine's
+    folder) included, and the named files of :mod:`cascade_theory.collision`;
+    sorted by their path in the package, each prefixed by it.
 
     Examples
     --------
@@ -40,15 +53,12 @@ def code_hash() -> str:
     digest = hashlib.sha256()
     for package, names in _CODE_FILES.items():
         files = sorted(
-            (
-                f
-                for f in resources.files(package).iterdir()
-                if f.name.endswith(".py") and (names is None or f.name in names)
-            ),
-            key=lambda f: f.name,
+            (name, f)
+            for name, f in _sources(resources.files(package))
+            if names is None or name in names
         )
-        for f in files:
-            digest.update(f"{package}/{f.name}\n".encode())
+        for name, f in files:
+            digest.update(f"{package}/{name}\n".encode())
             digest.update(f.read_bytes())
     return digest.hexdigest()
 

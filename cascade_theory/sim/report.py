@@ -113,7 +113,7 @@ def plot_bins(result: dict, folder: Path, suffix: str = ".png") -> list[Path]:
     Written to ``folder`` as ``NAME-snapshots``, ``NAME-collapse`` and ``NAME-vt``
     with the file type of ``suffix`` (``.png``, ``.pdf`` or ``.svg``).
     """
-    from ..outputs.plots import pyplot, save
+    from ..core.figure_io import pyplot, save
 
     plt = pyplot()
     name = result["scene"]["scene"]["name"]
@@ -127,7 +127,7 @@ def plot_bins(result: dict, folder: Path, suffix: str = ".png") -> list[Path]:
 def plot_collapse(result: dict, path: str | Path) -> Path:
     """n(v, t)/n_s(v) against v/V(t) for each snapshot, with the exact phi (Eq. (phig-sol))."""
     from ..cooling.cutoff import phi
-    from ..outputs.plots import pyplot, save
+    from ..core.figure_io import pyplot, save
 
     plt = pyplot()
     lam = result["scene"]["scene"]["lam"]
@@ -162,7 +162,7 @@ def plot_collapse(result: dict, path: str | Path) -> Path:
 
 def plot_scaling(result: dict, path: str | Path) -> Path:
     """V and v0 against gamma with the fitted and the Sec. VI exponents."""
-    from ..outputs.plots import pyplot, save
+    from ..core.figure_io import pyplot, save
 
     plt = pyplot()
     rows = result["scan"]
@@ -188,7 +188,7 @@ def _default(x):
 
 def plot_distribution(result: dict, path: str | Path) -> Path:
     """f(v) of a result in log-log with the theory slope ``v^-sigma`` through the fit window."""
-    from ..outputs.plots import pyplot, save
+    from ..core.figure_io import pyplot, save
     from .observe import density
 
     plt = pyplot()
@@ -231,8 +231,8 @@ def plot_distribution(result: dict, path: str | Path) -> Path:
 
 def _figure_suffix(path: str | Path, name: str) -> str:
     """The file type of a figure path (one of :data:`~cascade_theory.outputs.plots.FORMATS`)."""
+    from ..core.figure_io import FORMATS
     from ..core.params import ParameterError
-    from ..outputs.plots import FORMATS
 
     suffix = Path(path).suffix.lower()
     if suffix not in FORMATS:

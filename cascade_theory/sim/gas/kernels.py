@@ -60,32 +60,38 @@ mean free times.)
 from __future__ import annotations
 
 import math
-import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
 
-from ..collision import CollisionModel, PaperModel
-from ..core.params import ParameterError
-from .fenwick import fenwick_add, tree_total
-from .observe import batch_tail_exponent, ks_lower_edge, log_edges, log_histogram, lorentzian_fit
+from ..fenwick import fenwick_add, tree_total
 
 __all__ = [
     "ACC_AWARDED",
+    "ACC_CANDIDATES",
+    "ACC_COLLISIONS",
+    "ACC_COMPENSATION",
+    "ACC_DISSIPATED",
     "ACC_INJECTED",
     "ACC_INJECTIONS",
+    "ACC_LOSS_COUNTER",
+    "ACC_SINCE_REBASE",
+    "ACC_SIZE",
+    "CARRY_PAUSED",
+    "CARRY_TOTAL",
+    "CARRY_T_INJ",
     "CHUNK_EVENTS",
-    "GasCollision",
-    "GasState",
+    "KCLS",
+    "LAW_BETA",
+    "LAW_FINITE",
+    "LAW_POINT",
+    "LAW_UNIFORM",
+    "QCLS",
     "apply_rule",
-    "gas_collision",
-    "model_sigma",
-    "paper_model",
-    "plain_rejection_rate",
-    "run",
-    "run_gas_until",
+    "plain_kernel",
+    "run_kernel",
+    "seed_kernel",
+    "speed_squares_kernel",
 ]
 
 QCLS = 4  # classes per octave of m = |u|^lam
@@ -118,7 +124,8 @@ LAW_FINITE = 3
 
 
 @njit(cache=True)
-def _seed(seed):
+def seed_kernel(seed):
+    """Seed numba's random stream (the kernels draw from it, not from numpy's)."""
     np.random.seed(seed)
 
 
@@ -470,7 +477,7 @@ def _kick_masses(x, d, i, j, energy, nvec, mi, mj):
 # Longer than 60 lines: one event loop that numba compiles as a whole; its steps are
 # already inlined helpers, and the remaining branches share the loop's local state.
 @njit(cache=True, _nrt=False)
-def _run(
+def run_kernel(
     x,
     d,
     bounds,
@@ -629,7 +636,8 @@ def _run(
 
 
 @njit(cache=True)
-def _speed_squares(x, d):
+def speed_squares_kernel(x, d):
+    """``|u|^2`` of every row of ``x`` (its first ``d`` columns), a new array."""
     out = np.empty(x.shape[0])
     for i in range(x.shape[0]):
         s = 0.0
@@ -640,7 +648,7 @@ def _speed_squares(x, d):
 
 
 @njit(cache=True)
-def _plain(x, d, lam, p, n_trials, bound):
+def plain_kernel(x, d, lam, p, n_trials, bound):
     """Plain acceptance-rejection with one global bound: accepted collisions in n_trials."""
     n = x.shape[0]
     nvec = np.zeros(d)
@@ -655,521 +663,3 @@ def _plain(x, d, lam, p, n_trials, bound):
         _apply_rule(x, d, i, j, gn, nvec, q1)
         accepted += 1
     return accepted
-
-
-def paper_model(model: CollisionModel) -> PaperModel:
-    """``model`` if it is the paper's model; other collision models are refused.
-
-    The bins, the cooling state and the crossover implement Eq. (rule) with one
-    restitution coefficient and a uniform impact direction, nothing else (the
-    gas takes more: :func:`gas_collision`).  The model says whether it is the
-    paper's (:meth:`~cascade_theory.collision.CollisionModel.paper_reduction`).
-    """
-    if model.paper_reduction() is not model:
-        raise ParameterError(
-            "collision model",
-            repr(model),
-            "PaperModel (the bins, the cooling state and the crossover run the paper's rule only)",
-        )
-    return model
-
-
-@dataclass(frozen=True)
-class GasCollision:
-    """What the gas kernel needs of a collision model (double precision).
-
-    ``law_kind``/``law_par``: the law of ``r`` (``LAW_*``; a point law uses ``p``);
-    ``masses``, ``fractions``: per species (one species of mass 1 unless the model
-    is a :class:`~cascade_theory.collision.species.SpeciesMixture`); ``rate_f``:
-    the pair-rate factor ``((R_a + R_b)/2)^(d-1)`` over its largest value.
-    """
-
-    d: int
-    lam: float
-    p: float
-    c_lam: float
-    law_kind: int = LAW_POINT
-    law_par: np.ndarray = field(default_factory=lambda: np.zeros(1))
-    masses: np.ndarray = field(default_factory=lambda: np.ones(1))
-    fractions: tuple = (1.0,)
-    rate_f: np.ndarray = field(default_factory=lambda: np.ones((1, 1)))
-
-    @property
-    def species(self) -> int:
-        """Number of species."""
-        return len(self.fractions)
-
-
-_LAW_KINDS = {"point": LAW_POINT, "uniform": LAW_UNIFORM, "beta": LAW_BETA, "finite": LAW_FINITE}
-
-
-def gas_collision(model: CollisionModel) -> GasCollision:
-    """The gas kernel's view of a collision model; models it cannot run are refused.
-
-    The model gives its view (:meth:`~cascade_theory.collision.CollisionModel.kernel`
-    with ``"gas"``) and refuses if the gas cannot run it.
-
-    Examples
-    --------
-    >>> from cascade_theory.collision import PaperModel
-    >>> from cascade_theory.collision.species import SpeciesMixture
-    >>> gas_collision(PaperModel(2, 1, "0.5")).p
-    0.25
-    >>> m = SpeciesMixture(2, 0, 0, masses=[1, 4], fractions=["0.5", "0.5"], radii=[1, 3])
-    >>> gas_collision(m).rate_f.tolist()  # ((R_a + R_b)/2)^(d-1) / 3
-    [[0.3333333333333333, 0.6666666666666666], [0.6666666666666666, 1.0]]
-    """
-    from ..collision import mean_rate_weight
-
-    view = model.kernel("gas")
-    d = int(model.d)
-    lam = float(model.lam)
-    c_lam = mean_rate_weight(lam, d)  # <|n_1|^lam> = <mu^(lam/2)>, Eq. (g)
-    radii = np.array(view["radii"], dtype=float)
-    factor = ((radii[:, None] + radii[None, :]) / 2) ** (d - 1)
-    par = np.array(view["law_par"], dtype=float) if view["law_par"] else np.zeros(1)
-    return GasCollision(
-        d,
-        lam,
-        float(view["p"]),
-        c_lam,
-        law_kind=_LAW_KINDS[view["law"]],
-        law_par=par,
-        masses=np.array(view["masses"], dtype=float),
-        fractions=tuple(float(x) for x in view["fractions"]),
-        rate_f=factor / factor.max(),
-    )
-
-
-def _species_rows(n: int, fractions: tuple) -> np.ndarray:
-    """Species index of each of n rows: counts ``round(x_k n)`` (largest remainders)."""
-    raw = np.array(fractions) * n
-    counts = np.floor(raw).astype(np.int64)
-    for k in np.argsort(counts - raw)[: n - int(counts.sum())]:
-        counts[k] += 1
-    return np.repeat(np.arange(len(fractions)), counts).astype(float)
-
-
-class GasState:
-    """Particles, speed classes of the majorant and the energy ledger of one DSMC run.
-
-    ``GasState(n, d, lam, r, seed)`` or ``GasState(n, model=PaperModel(d, lam, r),
-    seed=seed)``; the collision parameter ``p`` and the rate constant
-    ``c_lam = <|n_1|^lam>`` come from the collision model.  A model with a law
-    of ``r`` draws ``r`` afresh at each collision; a species mixture gives each
-    row a species (``round(x_k n)`` rows of species ``k``), masses in the rule,
-    the energy and the momentum, and radii in the pair rate.
-
-    Examples
-    --------
-    >>> s = GasState(100, 2, 1.0, 0.0, seed=1)
-    >>> s.p, round(s.c_lam, 12)  # <|cos theta|> in 2D = 2/pi
-    (0.5, 0.636619772368)
-    """
-
-    def __init__(
-        self,
-        n: int,
-        d: int | None = None,
-        lam: float | None = None,
-        r: float | None = None,
-        seed: int = 1,
-        *,
-        model: CollisionModel | None = None,
-    ):
-        model = model if model is not None else PaperModel(d, lam, r)
-        kin = gas_collision(model)
-        d = kin.d
-        _seed(seed)
-        rng = np.random.default_rng(seed)
-        u = rng.uniform(-1.0, 1.0, size=(n, d))  # Sec. VI: uniform on [-1, 1]
-        self.model, self.kinetics = model, kin
-        self.d, self.lam, self.p = d, kin.lam, kin.p
-        self.initial_species = _species_rows(n, kin.fractions) if kin.species > 1 else None
-        if self.initial_species is None:
-            self.set_velocities(u - u.mean(axis=0))
-        else:  # zero total momentum sum m u
-            m = kin.masses[self.initial_species.astype(np.int64)][:, None]
-            self.set_velocities(u - (m * u).sum(axis=0) / m.sum())
-        self.c_lam = kin.c_lam
-        self.tau0 = 1.0 / self.collision_frequency(rng)
-
-    def set_velocities(self, u: np.ndarray, species: np.ndarray | None = None) -> None:
-        """Replace the velocities (shape ``(N, d)``) and restart the clock and the ledger.
-
-        In a mixture, ``species`` gives the species of each row (default: the
-        initial assignment, rows of species 0 first).
-        """
-        n, d = u.shape
-        mixture = self.kinetics.species > 1
-        # rows: velocity (d), weight m = |u|^lam, class index[, species]; kept sorted by class
-        width = d + 3 if mixture else d + 2
-        self.x = np.zeros((n, width))
-        self.classes = (
-            np.zeros(KCLS),  # class bounds B_k
-            np.zeros(KCLS + 1, np.int64),  # first row of each class
-            np.zeros(KCLS + 1),  # Fenwick tree of the class totals (count x bound)
-            np.zeros(KCLS, np.int64),  # scratch of the class sort
-            np.zeros(n, np.int64),
-            np.zeros((n, width)),
-        )
-        self.x[:, :d] = u
-        self.x[:, d] = np.sum(u * u, axis=1) ** (self.lam / 2)
-        if mixture:
-            self.x[:, d + 2] = self.initial_species if species is None else species
-        self.t = 0.0
-        self.acc = np.zeros(ACC_SIZE)
-        self.acc[ACC_SINCE_REBASE] = -1  # the classes are built at the first step
-        self.initial_energy = self.kinetic_energy()
-        self.initial_momentum = self.momentum()
-
-    @property
-    def u(self) -> np.ndarray:
-        """The velocities, one row per particle (a view; rows are in class order)."""
-        return self.x[:, : self.d]
-
-    @property
-    def species(self) -> np.ndarray:
-        """Species index of each row (all 0 for one species; rows in class order)."""
-        if self.x.shape[1] == self.d + 2:
-            return np.zeros(len(self.x), np.int64)
-        return self.x[:, self.d + 2].astype(np.int64)
-
-    @property
-    def masses(self) -> np.ndarray:
-        """Mass of each row (all 1 for one species)."""
-        return self.kinetics.masses[self.species]
-
-    def speed_squares(self) -> np.ndarray:
-        """``|u|^2`` of every particle (a new contiguous array; rows in class order)."""
-        return _speed_squares(self.x, self.d)
-
-    def speeds(self) -> np.ndarray:
-        """``|u|`` of every particle."""
-        return np.sqrt(self.speed_squares())
-
-    def kinetic_energy(self) -> float:
-        """Total kinetic energy ``(1/2) sum m |u|^2`` (pairwise summation)."""
-        if self.kinetics.species == 1:
-            return 0.5 * float(np.sum(self.speed_squares()))
-        return 0.5 * float(np.sum(self.masses * self.speed_squares()))
-
-    def momentum(self) -> np.ndarray:
-        """Total momentum ``sum m u``."""
-        if self.kinetics.species == 1:
-            return self.u.sum(axis=0)
-        return (self.masses[:, None] * self.u).sum(axis=0)
-
-    def collision_frequency(self, rng) -> float:
-        """Mean collisions per particle per unit time (2 x pair events / N), estimated."""
-        n, lam = len(self.u), self.lam
-        k = min(200000, n * (n - 1) // 2)
-        i = rng.integers(0, n, k)
-        j = (i + rng.integers(1, n, k)) % n
-        g = np.linalg.norm(self.u[i] - self.u[j], axis=1)
-        if self.kinetics.species == 1:
-            return (n - 1) / n * self.c_lam * float(np.mean(g**lam))
-        sp = self.species
-        factor = self.kinetics.rate_f[sp[i], sp[j]]
-        return (n - 1) / n * self.c_lam * float(np.mean(factor * g**lam))
-
-    def ledger_error(self) -> float:
-        """|kinetic + dissipated - injected - initial| / initial (should be round-off)."""
-        total = self.kinetic_energy() + self.dissipated - self.acc[ACC_INJECTED]
-        return abs(total - self.initial_energy) / self.initial_energy
-
-    @property
-    def dissipated(self) -> float:
-        """Energy dissipated in collisions so far (compensated sum)."""
-        return float(self.acc[ACC_DISSIPATED] + self.acc[ACC_COMPENSATION])
-
-    @property
-    def collisions(self) -> int:
-        """Accepted collisions so far."""
-        return int(self.acc[ACC_COLLISIONS])
-
-    @property
-    def candidates(self) -> int:
-        """Proposed pairs so far."""
-        return int(self.acc[ACC_CANDIDATES])
-
-
-def run_gas_until(
-    state: GasState, t_stop: float, injection, inj_until: float, chunk: int | None = None
-):
-    """Advance ``state`` to time ``t_stop`` (natural units).
-
-    ``injection`` is an :class:`~cascade_theory.sim.effects.Injection`, a dict
-    with the same keys, or ``None``.  The kernel runs in calls of at most
-    ``chunk`` events (default :data:`CHUNK_EVENTS`, a fraction of a second), so
-    a KeyboardInterrupt is raised between two calls: ``state`` then holds a consistent gas at
-    ``state.t < t_stop``.  The pieces continue one random stream: the result
-    does not depend on ``chunk``.
-    """
-    kind, gamma, temperature = 0, 0.0, 0.0
-    if injection is not None:
-        kind = 1 if injection["kind"] == "lottery" else 2
-        gamma = float(injection["rate"]) / state.tau0  # rate per initial mean free time
-        temperature = float(injection.get("temperature", None) or 0.0)
-    kin = state.kinetics
-    chunk = CHUNK_EVENTS if chunk is None else chunk
-    carry = np.zeros(3)
-    scratch = np.zeros(state.d), np.zeros(state.d)
-    while True:
-        state.t = _run(
-            state.x,
-            state.d,
-            *state.classes,
-            state.lam,
-            state.c_lam,
-            state.p,
-            state.t,
-            t_stop,
-            kind,
-            gamma,
-            temperature,
-            inj_until,
-            state.acc,
-            *scratch,
-            kin.law_kind,
-            kin.law_par,
-            kin.masses,
-            kin.rate_f,
-            carry,
-            int(chunk),
-        )
-        if carry[CARRY_PAUSED] == 0.0:
-            return
-
-
-def plain_rejection_rate(state: GasState, trials: int) -> tuple[int, float]:
-    """Accepted collisions of plain acceptance-rejection (global bound) in ``trials`` trials.
-
-    The bound is ``(2 max |u|)^lam``, the largest possible ``|g.n|^lam``.
-    """
-    umax = float(np.sqrt(np.max(np.sum(state.u * state.u, axis=1))))
-    bound = (2 * umax) ** state.lam
-    x = state.x.copy()
-    return int(_plain(x, state.d, state.lam, state.p, trials, bound)), bound
-
-
-# ------------------------------------------------------------------ engine ----
-FIT_RULE = (
-    "gas: upper edge V/4 (V = injection scale); lower edge by KS minimisation "
-    "from 4 v0 up to a decade below V/4 (Clauset et al. 2009), v0 = median speed"
-)
-
-
-@dataclass
-class _Plan:
-    """When to stop and what to record: times in natural units (tau0 = 1/frequency)."""
-
-    tau0: float
-    t_end: float
-    t_meas: float
-    inj_until: float
-    times: list
-    edges: np.ndarray
-    need_hist: bool
-
-
-@dataclass
-class _Record:
-    """What the run has recorded so far (block histograms, medians, series, snapshots)."""
-
-    block_counts: np.ndarray
-    medians: list = field(default_factory=list)
-    velocities: list = field(default_factory=list)
-    series: list = field(default_factory=list)
-    snapshots: list = field(default_factory=list)
-    awards_at_meas: tuple | None = None
-
-
-def warm_up(model: CollisionModel, injection) -> float:
-    """Compile (or load from numba's cache) the kernels on a tiny gas; returns the seconds.
-
-    Runs before the scene's state is seeded, so it leaves the random streams alone.
-    """
-    start = time.perf_counter()
-    tiny = GasState(8, model=model, seed=0)
-    run_gas_until(tiny, tiny.tau0, injection, math.inf)
-    tiny.speeds()
-    return time.perf_counter() - start
-
-
-def _plan(scene, tau0: float) -> _Plan:
-    t_end = scene.duration * tau0
-    t_meas = scene.warmup * t_end
-    inj_until = math.inf if scene.switch_off is None else scene.switch_off["at"] * tau0
-    obs = scene.observe
-    need_hist = obs["tail_exponent"] or obs["distribution"] or obs["cutoff"]
-    sample_dt = max(0.25, (1 - scene.warmup) * scene.duration / 2000) * tau0  # <= ~2000 samples
-    checkpoints = set()
-    if need_hist or obs["lorentzian"] or obs["energy"]:
-        k = 0
-        while t_meas + k * sample_dt <= t_end * (1 + 1e-12):
-            checkpoints.add(t_meas + k * sample_dt)
-            k += 1
-    checkpoints |= {t * tau0 for t in obs["snapshots"]}
-    checkpoints.add(t_end)
-    edges = log_edges(1e-6, 1e8, per_decade=10)
-    return _Plan(tau0, t_end, t_meas, inj_until, sorted(checkpoints), edges, need_hist)
-
-
-def _record(scene, state: GasState, plan: _Plan, rec: _Record, t_next: float) -> None:
-    """Everything recorded at one checkpoint."""
-    obs, tau0 = scene.observe, plan.tau0
-    if rec.awards_at_meas is None and t_next >= plan.t_meas:
-        rec.awards_at_meas = (state.acc[ACC_INJECTIONS], state.acc[ACC_AWARDED])
-    speeds = None
-    if plan.need_hist and t_next >= plan.t_meas:
-        speeds = state.speeds()
-        B = scene.batches
-        span = max(plan.t_end - plan.t_meas, 1e-300)
-        block = min(B - 1, int(B * (t_next - plan.t_meas) / span))
-        rec.block_counts[block] += log_histogram(speeds, plan.edges)
-        rec.medians.append(float(np.median(speeds)))
-    if obs["lorentzian"] and t_next >= plan.t_meas and len(rec.velocities) < 20:
-        rec.velocities.append(state.u[:, 0].copy())
-    if obs["energy"]:
-        energy = state.kinetic_energy()
-        rec.series.append([t_next / tau0, energy, state.dissipated, state.acc[ACC_INJECTED]])
-    if any(abs(t_next - s * tau0) < 1e-9 * tau0 for s in obs["snapshots"]):
-        sp = speeds if speeds is not None else state.speeds()
-        rec.snapshots.append({"t": t_next / tau0, "counts": log_histogram(sp, plan.edges).tolist()})
-
-
-def _advance(scene, state: GasState, plan: _Plan, rec: _Record, progress) -> bool:
-    """Run through the checkpoints; returns True if interrupted (SIGINT)."""
-    try:
-        for k, t_next in enumerate(plan.times):
-            run_gas_until(state, t_next, scene.injection, plan.inj_until)
-            _record(scene, state, plan, rec, t_next)
-            if progress:
-                progress(k + 1, len(plan.times))
-    except KeyboardInterrupt:
-        return True
-    return False
-
-
-def _injection_scale(scene, state: GasState, awards_at_meas) -> float:
-    if scene.injection is None:
-        return math.nan
-    if scene.injection["kind"] == "maxwellian":
-        return math.sqrt(scene.d * scene.injection["temperature"])
-    count0, energy0 = awards_at_meas if awards_at_meas else (0.0, 0.0)
-    count = state.acc[ACC_INJECTIONS] - count0
-    energy = state.acc[ACC_AWARDED] - energy0
-    return math.sqrt(energy / count) if count > 0 else math.nan  # E/2 to each of a pair
-
-
-def _tail(scene, state: GasState, plan: _Plan, rec: _Record) -> dict:
-    """Histogram, v0, V and (if asked) the tail exponent with its window rule."""
-    counts = rec.block_counts
-    out: dict = {"histogram": {"edges": plan.edges.tolist(), "counts": counts.sum(axis=0).tolist()}}
-    reasons = {}
-    v0 = float(np.median(rec.medians)) if rec.medians else math.nan
-    V = _injection_scale(scene, state, rec.awards_at_meas)
-    if not rec.medians:
-        reasons["v0"] = "no speed sample after the warm-up"
-    if not math.isfinite(V):
-        reasons["V"] = "no injection in the measured time (no injection scale)"
-    out["v0"], out["V"] = v0, V
-    if not scene.observe["tail_exponent"]:
-        return {**out, "reasons": reasons}
-    if not (rec.medians and np.all(counts.sum(axis=1) > 0)):
-        reasons["sigma_estimate"] = "a time block holds no speed sample (run ended early)"
-        return {**out, "reasons": reasons}
-    span = math.log10(V / (16 * v0))  # decades from 4 v0 to V/4
-    if span > math.log10(4):
-        pooled = counts.sum(axis=0)
-        keep = min(1.0, span - 0.1)  # decades always kept above the lower edge
-        lo, ks = ks_lower_edge(pooled, plan.edges, 4 * v0, V / 4, decades=keep)
-        out.update(batch_tail_exponent(counts, plan.edges, scene.d, (lo, V / 4)))
-        out["fit_ks_distance"] = ks
-        out["fit_rule"] = FIT_RULE
-    else:
-        out["fit_error"] = f"no power-law range: v0 = {v0:.3g}, V = {V:.3g}"
-        reasons["sigma_estimate"] = out["fit_error"]
-    reasons.update(out.pop("reasons", {}))
-    return {**out, "reasons": reasons}
-
-
-def _counts(state: GasState, interrupted: bool, plan: _Plan) -> dict:
-    out = {
-        "collisions": state.collisions,
-        "candidates": state.candidates,
-        "acceptance": state.collisions / max(state.candidates, 1),
-        "tau0": plan.tau0,
-        "t_reached": state.t / plan.tau0,
-        "partial": interrupted,
-    }
-    if interrupted:
-        out["partial_reason"] = (
-            f"interrupted at t = {state.t / plan.tau0:.6g} of {plan.t_end / plan.tau0:.6g} tau0 "
-            f"after {state.collisions} collisions; observables cover the time run so far"
-        )
-    return out
-
-
-def model_sigma(model: CollisionModel) -> float:
-    """The model's sigma (15 digits): the theory a gas of that model is measured against.
-
-    The result's ``sigma_theory`` is Eq. (main) at the scene's ``r``; for another
-    model the gas reports this value as ``sigma_model``.
-
-    Examples
-    --------
-    >>> from cascade_theory.collision import RestitutionMixture
-    >>> round(model_sigma(RestitutionMixture(2, 0, ["0.5"], [1])), 10)  # one component: Eq. (main)
-    3.3757471847
-    """
-    from ..driven.exponent import sigma
-
-    return float(sigma(model, digits=15))
-
-
-def run(scene, progress: Callable[[int, int], None] | None = None) -> dict:
-    """Run a ``gas`` scene (nonlinear DSMC, Sec. VI); returns the measured quantities.
-
-    ``collisions_per_second`` excludes the compilation of the kernels
-    (``compile_seconds``, a warm-up on a tiny gas before the run is seeded).
-
-    Examples
-    --------
-    >>> from cascade_theory.sim.scene import scene_from_dict
-    >>> s = scene_from_dict({"scene": {"model": "gas", "d": 2, "particles": 500,
-    ...                      "duration": 2.0}, "observe": {"energy": True}})
-    >>> res = run(s)
-    >>> bool(res["energy_ledger_error"] < 1e-12), res["partial"]
-    (True, False)
-    """
-    model = scene.collision
-    gas_collision(model)  # refuse a model the kernel cannot run before compiling
-    compile_seconds = warm_up(model, scene.injection)
-    start = time.perf_counter()
-    state = GasState(scene.particles, model=model, seed=scene.seed)
-    plan = _plan(scene, state.tau0)
-    rec = _Record(np.zeros((scene.batches, len(plan.edges) - 1)))
-    interrupted = _advance(scene, state, plan, rec, progress)
-    out = _counts(state, interrupted, plan)
-    if scene.observe["energy"]:
-        out["energy_ledger_error"] = state.ledger_error()
-        drift = np.abs(state.momentum() - state.initial_momentum)
-        out["momentum_drift"] = float(np.max(drift))
-        out["energy_series"] = rec.series
-    if plan.need_hist:
-        out.update(_tail(scene, state, plan, rec))
-    if scene.observe["lorentzian"] and rec.velocities:
-        out["lorentzian"] = lorentzian_fit(np.concatenate(rec.velocities[-1:]))
-    if rec.snapshots:
-        out["snapshots"] = rec.snapshots
-    if scene.observe["tail_exponent"] and model.paper_reduction() is not model:
-        out["sigma_model"] = model_sigma(model)
-    wall = time.perf_counter() - start
-    out["wall_seconds"] = wall + compile_seconds
-    out["compile_seconds"] = compile_seconds
-    out["collisions_per_second"] = state.collisions / wall if wall > 0 else 0.0
-    if not out.get("reasons"):
-        out.pop("reasons", None)
-    return out

@@ -1,16 +1,18 @@
 """Where figures are drawn and how they are written: the Agg backend, one atomic save.
 
 The figure modules (:mod:`~cascade_theory.outputs.plots`,
-:mod:`~cascade_theory.outputs.plots_cooling`,
-the simulation reports) draw through :func:`pyplot` or :func:`figure` and write
-through :func:`save`; :mod:`cascade_theory.outputs.plots` re-exports all three.
+:mod:`~cascade_theory.outputs.plots_cooling`, the simulation reports of
+:mod:`cascade_theory.sim`) draw through :func:`pyplot` or :func:`figure` and write
+through :func:`save`; :mod:`cascade_theory.outputs.plots` re-exports all three.  It
+lives in the core because the simulation reports draw too, and the simulations
+stand below the outputs.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ..core.atomic import atomic_path
+from .atomic import atomic_path
 
 __all__ = ["FORMATS", "figure", "pyplot", "save"]
 
