@@ -6,14 +6,14 @@ import pytest
 
 from cascade_theory.core.params import ParameterError
 from cascade_theory.cost.prediction import (
-    CostModel,
+    CostLaws,
     LogLogTable,
     PowerLaw,
     TermLaw,
     fit_power_law,
     fit_term_law,
     format_seconds,
-    load_model,
+    load_laws,
     predict_seconds,
 )
 
@@ -34,7 +34,7 @@ def test_fit_is_least_squares_in_log_log():
 
 
 def test_prediction_scales_with_the_factor_and_grows_with_digits():
-    model = CostModel({"sigma": PowerLaw(1e-8, 2.0)}, 1.0)
+    model = CostLaws({"sigma": PowerLaw(1e-8, 2.0)}, 1.0)
     assert model.predict("sigma", 1000, factor=1.0) == pytest.approx(1e-2)
     assert model.predict("sigma", 1000, factor=3.0) == pytest.approx(3e-2)
     times = [predict_seconds("sigma", digits=d, factor=1.0) for d in (15, 100, 1000, 10000)]
@@ -43,7 +43,7 @@ def test_prediction_scales_with_the_factor_and_grows_with_digits():
 
 def test_calibration_data_gives_a_plausible_exponent():
     # the Arb path at 1000-4000 digits: time ~ digits^2 to digits^2.5 (theory.md measurements)
-    laws = load_model().laws
+    laws = load_laws().laws
     assert 1.5 < laws["sigma"].k < 3.0 and 1.5 < laws["enclosure"].k < 3.0
     assert predict_seconds("enclosure", digits=1000, factor=1.0) > predict_seconds(
         "sigma", digits=1000, factor=1.0
@@ -96,7 +96,7 @@ def test_table_and_simulation_predictions():
     two = predict_seconds("table", points=48, digits=1000, workers=2, factor=1.0)
     assert 1.5 < one / two < 2.0  # two workers: half the points each, plus the start-up
     sigma = predict_seconds("sigma", digits=1000, factor=1.0)
-    assert one == pytest.approx(48 * sigma * load_model().rates["grid_over_sigma"])
+    assert one == pytest.approx(48 * sigma * load_laws().rates["grid_over_sigma"])
     # a built-in scene: its typical_seconds (the scene file's own statement)
     from cascade_theory.sim.scene import load_scene
 
@@ -116,7 +116,7 @@ def test_simulation_scales_with_the_work_relative_to_the_scene_file():
     bigger = dataclasses.replace(scene, particles=scene.particles * 3)
     assert predict_seconds("simulate", scene=bigger) == pytest.approx(3 * scene.typical_seconds)
     unknown = dataclasses.replace(scene, name="my-scene", typical_seconds=None)
-    rate = load_model().rates["sim_gas"]
+    rate = load_laws().rates["sim_gas"]
     assert predict_seconds("simulate", scene=unknown) == pytest.approx(
         rate * scene.particles * scene.duration
     )
@@ -131,7 +131,7 @@ def test_calibration_fits_its_own_data_within_a_factor_two():
     data = json.loads(
         resources.files("cascade_theory").joinpath("data", "cost.json").read_text("utf-8")
     )
-    model = load_model()
+    model = load_laws()
     for kind, rows in data["terms"].items():
         for terms, dps, seconds in rows:
             ratio = float(model.terms[kind](terms, dps)) / seconds

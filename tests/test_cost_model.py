@@ -24,7 +24,7 @@ from cascade_theory.cost.prediction import (
     fit_affine,
     fit_all,
     fit_term_law,
-    load_model,
+    load_laws,
     predict_seconds,
 )
 from cascade_theory.sim.scene import load_scene
@@ -87,7 +87,7 @@ def test_calibrate_round_trips_its_stored_fits():
     rows = data["sim"]["cascade"]["rows"]
     law = fit_affine([n * math.log(1 / v) for n, v, _ in rows], [t for *_, t in rows])
     assert dataclasses.asdict(law) == pytest.approx(data["sim"]["cascade"]["fit"], rel=1e-9)
-    assert load_model().sims["cascade"] == AffineLaw(**data["sim"]["cascade"]["fit"])
+    assert load_laws().sims["cascade"] == AffineLaw(**data["sim"]["cascade"]["fit"])
 
 
 @pytest.mark.machine
@@ -110,15 +110,15 @@ def test_the_per_call_terms_are_present():
     # a_n at n = 1 and small lam sums no product factor and at most one modular term:
     # its time is the per-call cost (c0, plus e a dps^k: the exp and log at working
     # precision, at two precisions); it must be positive and grow with the digits
-    law = load_model().terms["a_n"]
+    law = load_laws().terms["a_n"]
     assert law.c0 > 0 and law.e > 0
     assert law(0, 1010) > law(0, 25) > law.c0
-    assert load_model().sims["cascade"].c0 > 0  # a simulation's fixed cost per run
+    assert load_laws().sims["cascade"].c0 > 0  # a simulation's fixed cost per run
 
 
 def test_stored_cascade_measurements_fit_within_a_factor_of_two():
     # the law against its own measurements (bench cost checks fresh timings)
-    model = load_model()
+    model = load_laws()
     for lines, v_min, seconds in stored()["sim"]["cascade"]["rows"]:
         ratio = model.sims["cascade"](lines * math.log(1 / v_min)) / seconds
         assert 0.5 < ratio < 2.0, (lines, v_min, ratio)
@@ -135,7 +135,7 @@ def test_sigma_laws_are_monotone_in_digits(kind):
 @example(1, 1)
 @example(4000, 0)  # the per-call terms alone still grow with the precision
 def test_term_laws_are_monotone_in_precision_and_terms(dps, terms):
-    for law in load_model().terms.values():
+    for law in load_laws().terms.values():
         assert isinstance(law, TermLaw)
         assert law(terms, dps + 1) >= law(terms, dps)
         assert law(terms + 1, dps) > law(terms, dps)
@@ -149,7 +149,7 @@ def test_a_n_prediction_grows_with_digits(n):
 
 def test_the_cascade_is_predicted_by_its_measured_law():
     quick = load_scene("cascade-3d-hard-spheres-quick")
-    law = load_model().sims["cascade"]
+    law = load_laws().sims["cascade"]
     work = quick.lines * math.log(1 / quick.v_min)  # 20000 lines, v_min = 1e-6
     assert cascade_work(quick) == pytest.approx(work)
     assert predict_seconds("simulate", scene=quick, factor=1.0) == pytest.approx(law(work))
@@ -173,7 +173,7 @@ def test_a_cascade_with_effects_keeps_its_scene_file_time():
 
 
 def test_the_digits_ceiling_refusal_gives_the_predicted_time():
-    law = load_model().laws["sigma"]
+    law = load_laws().laws["sigma"]
     with pytest.raises(ParameterError) as info:
         check_digits_ceiling(MAX_DIGITS + 1)
     text = str(info.value)

@@ -36,7 +36,7 @@ from cascade_theory.cost.prediction import (
     calibration_model,
     fit_families,
     fit_term_law,
-    load_model,
+    load_laws,
     predict_seconds,
 )
 
@@ -77,12 +77,12 @@ def stored() -> dict:
 
 def scale() -> float:
     """cost_models.json's seconds in the units of cost.json's reference (what predict uses)."""
-    return load_model().reference_seconds / stored()["reference"]["seconds"]
+    return load_laws().reference_seconds / stored()["reference"]["seconds"]
 
 
 # ------------------------------------------------------------- the hints ----
 def test_every_model_class_names_a_calibrated_path():
-    model = load_model()
+    model = load_laws()
     known = set(model.families) | {"paper", "none"}
     models = [
         calibration_model(p, 2 if p in ("mixture", "species") else 1) for p in CALIBRATION_MODELS
@@ -113,14 +113,14 @@ def test_the_cost_model_asks_the_model_and_never_checks_its_class():
 
 def test_an_unknown_path_is_refused_with_the_calibrated_ones():
     with pytest.raises(ParameterError, match="cost path = gauss") as exc:
-        load_model().predict_model("sigma", CostHint("gauss"), 30, factor=1.0)
+        load_laws().predict_model("sigma", CostHint("gauss"), 30, factor=1.0)
     assert "uniform" in str(exc.value) and "paper" in str(exc.value)
     with pytest.raises(ParameterError, match="for enclosure"):  # no certificate to predict
-        load_model().predict_model("enclosure", CostHint("quadrature"), 30, factor=1.0)
+        load_laws().predict_model("enclosure", CostHint("quadrature"), 30, factor=1.0)
 
 
 def test_the_paper_path_is_the_sigma_law_and_a_model_scales_with_its_size():
-    m = load_model()
+    m = load_laws()
     paper = predict_seconds("sigma", digits=60, model=PaperModel(2, 1, "1/2"), factor=1.0)
     assert paper == predict_seconds("sigma", digits=60, factor=1.0)
     sizes = [
@@ -135,7 +135,7 @@ def test_the_paper_path_is_the_sigma_law_and_a_model_scales_with_its_size():
 @pytest.mark.machine
 def test_every_family_fit_is_within_a_factor_2_of_its_stored_measurements():
     # The promise of issue 25: within 2x for every model family at the tested points.
-    data, model = stored(), load_model()
+    data, model = stored(), load_laws()
     assert set(data["rows"]) == set(CALIBRATION_MODELS) == set(model.families)
     for path, kinds in data["rows"].items():
         for kind, rows in kinds.items():

@@ -810,9 +810,9 @@ def bench_cost(*, quick: bool = False) -> list[CostCheck]:
     """
     from ..sim.run import simulate
     from ..sim.scene import load_scene
-    from .prediction import load_model, measure, predict_seconds, reference_time
+    from .prediction import load_laws, measure, predict_seconds, reference_time
 
-    calibrated = load_model().reference_seconds
+    calibrated = load_laws().reference_seconds
     rows = []
     scene = load_scene("cascade-3d-hard-spheres-quick")
     sim_case = ("simulate", scene.name, {"scene": scene}, partial(simulate, scene))

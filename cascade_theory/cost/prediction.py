@@ -22,8 +22,8 @@ time on the calibration machine.
 
 Examples
 --------
->>> model = load_model()
->>> model.predict("sigma", 2000, factor=1.0) > model.predict("sigma", 1000, factor=1.0)
+>>> laws = load_laws()
+>>> laws.predict("sigma", 2000, factor=1.0) > laws.predict("sigma", 1000, factor=1.0)
 True
 """
 
@@ -51,7 +51,7 @@ __all__ = [
     "NEGLIGIBLE_SHARE",
     "SLOW_SECONDS",
     "AffineLaw",
-    "CostModel",
+    "CostLaws",
     "LogLogTable",
     "PowerLaw",
     "TermLaw",
@@ -68,7 +68,7 @@ __all__ = [
     "fit_power_law",
     "fit_term_law",
     "format_seconds",
-    "load_model",
+    "load_laws",
     "machine_factor",
     "measure",
     "model_runs",
@@ -296,7 +296,7 @@ def fit_affine(work: list[float], seconds: list[float]) -> AffineLaw:
 
 
 @dataclass(frozen=True)
-class CostModel:
+class CostLaws:
     """The laws of each routine, the reference time and the simulation rates.
 
     ``laws`` map digits to seconds (``sigma``, ``enclosure``); ``terms`` are the
@@ -339,7 +339,7 @@ class CostModel:
         Examples
         --------
         >>> from cascade_theory.collision import CostHint
-        >>> m = load_model()
+        >>> m = load_laws()
         >>> m.predict_model("sigma", CostHint("paper"), 30, factor=1.0) == m.predict(
         ...     "sigma", 30, factor=1.0
         ... )
@@ -383,8 +383,8 @@ def _families(data: dict, reference: float) -> tuple[dict, dict]:
 
 
 @lru_cache(maxsize=1)
-def load_model() -> CostModel:
-    """The cost model fitted to ``data/cost.json`` and ``data/cost_models.json``."""
+def load_laws() -> CostLaws:
+    """The cost laws fitted to ``data/cost.json`` and ``data/cost_models.json``."""
     data = _data("cost.json")
     laws = {
         kind: LogLogTable(tuple(entry["digits"]), tuple(entry["seconds"]))
@@ -394,7 +394,7 @@ def load_model() -> CostModel:
     sims = {kind: AffineLaw(**entry["fit"]) for kind, entry in data.get("sim", {}).items()}
     reference = float(data["reference"]["seconds"])
     families, phi_d = _families(_data("cost_models.json"), reference)
-    return CostModel(laws, reference, terms, dict(data["rates"]), sims, families, phi_d)
+    return CostLaws(laws, reference, terms, dict(data["rates"]), sims, families, phi_d)
 
 
 @lru_cache(maxsize=4)
@@ -434,9 +434,9 @@ def format_seconds(seconds: float) -> str:
 
 
 # ------------------------------------------------------- the digits ceiling ----
-def _sigma_log_seconds(model: CostModel, digits: int) -> float:
+def _sigma_log_seconds(laws: CostLaws, digits: int) -> float:
     """Natural log of the calibration machine's sigma seconds (any size of ``digits``)."""
-    law = model.laws["sigma"]
+    law = laws.laws["sigma"]
     if digits <= law.digits[-1]:
         return math.log(law(digits))
     return math.log(law.seconds[-1]) + law.k * (math.log(digits) - math.log(law.digits[-1]))
@@ -454,19 +454,19 @@ def digits_ceiling_text(digits: int, *, factor: float | None = None) -> str:
     >>> print(digits_ceiling_text(10**6, factor=1.0))  # doctest: +ELLIPSIS
     an integer from 1 to 100000: one sigma is predicted to take ... at 1000000 digits, ...
     """
-    model = load_model()
+    laws = load_laws()
     if factor is None:
-        factor = machine_factor(model.reference_seconds)
+        factor = machine_factor(laws.reference_seconds)
 
     def at(d: int) -> str:
-        log_seconds = _sigma_log_seconds(model, d) + math.log(factor)
+        log_seconds = _sigma_log_seconds(laws, d) + math.log(factor)
         return format_seconds(math.exp(min(log_seconds, 700.0)))
 
     return (
         f"an integer from 1 to {MAX_DIGITS}: one sigma is predicted to take {at(digits)} "
         f"at {digits if digits < 10**12 else f'~10^{math.floor(math.log10(digits))}'} digits, "
         f"{at(MAX_DIGITS)} at {MAX_DIGITS} "
-        f"(time ~ digits^{model.laws['sigma'].k:.1f})"
+        f"(time ~ digits^{laws.laws['sigma'].k:.1f})"
     )
 
 
@@ -529,14 +529,14 @@ def _a_n_work(params: dict) -> tuple[float, int]:
     return n - 1 + 2 * modular / 3, dps
 
 
-def _table_seconds(model: CostModel, params: dict, factor: float) -> float:
+def _table_seconds(laws: CostLaws, params: dict, factor: float) -> float:
     digits, points = check_digits(params["digits"]), int(params["points"])
-    per_point = model.predict("sigma", digits, factor=factor)
+    per_point = laws.predict("sigma", digits, factor=factor)
     if params.get("certified"):
-        per_point += model.predict("enclosure", digits, factor=factor)
-    per_point *= model.rates["grid_over_sigma"]
+        per_point += laws.predict("enclosure", digits, factor=factor)
+    per_point *= laws.rates["grid_over_sigma"]
     workers = max(1, min(int(params.get("workers") or 1), points))
-    start = model.rates["pool_seconds"] * workers if workers > 1 else 0.0
+    start = laws.rates["pool_seconds"] * workers if workers > 1 else 0.0
     return points * per_point / workers + start
 
 
@@ -572,38 +572,38 @@ def cascade_work(scene) -> float | None:
     return float(scene.lines) * math.log(1.0 / scene.v_min)
 
 
-def _scene_seconds(model: CostModel, scene, factor: float) -> float:
+def _scene_seconds(laws: CostLaws, scene, factor: float) -> float:
     from ..sim.scene import builtin_scenes, load_scene
 
     work = cascade_work(scene)
-    if work is not None and "cascade" in model.sims:
-        return model.sims["cascade"](work) * factor  # measured by calibrate
+    if work is not None and "cascade" in laws.sims:
+        return laws.sims["cascade"](work) * factor  # measured by calibrate
     if scene.name in builtin_scenes():
         reference = load_scene(scene.name)
         if reference.typical_seconds is not None:
             return reference.typical_seconds * _scene_work(scene) / _scene_work(reference)
     if scene.typical_seconds is not None:
         return float(scene.typical_seconds)
-    return model.rates[f"sim_{scene.model}"] * _scene_work(scene)
+    return laws.rates[f"sim_{scene.model}"] * _scene_work(scene)
 
 
-def _simulate_seconds(model: CostModel, params: dict, factor: float) -> float:
+def _simulate_seconds(laws: CostLaws, params: dict, factor: float) -> float:
     from ..sim.scene import load_scene
 
     scene = params["scene"]
     scene = load_scene(scene) if isinstance(scene, str) else scene
     replicas = int(params.get("replicas") or 1)
     workers = max(1, min(int(params.get("workers") or 1), replicas))
-    return _scene_seconds(model, scene, factor) * math.ceil(replicas / workers)
+    return _scene_seconds(laws, scene, factor) * math.ceil(replicas / workers)
 
 
-def _validate_seconds(model: CostModel, params: dict, factor: float) -> float:
+def _validate_seconds(laws: CostLaws, params: dict, factor: float) -> float:
     from ..sim.report import validation_scenes
     from ..sim.scene import load_scene
 
     names = validation_scenes(bool(params.get("quick")))
     scenes = [load_scene(n) for sec in names.values() for n in sec]
-    return sum(_scene_seconds(model, scene, factor) for scene in scenes)
+    return sum(_scene_seconds(laws, scene, factor) for scene in scenes)
 
 
 def predict_seconds(kind: str, *, factor: float | None = None, **params) -> float:
@@ -638,36 +638,36 @@ def predict_seconds(kind: str, *, factor: float | None = None, **params) -> floa
     >>> predict_seconds("phi_d", d=3, factor=1.0) > 1.0
     True
     """
-    model = load_model()
+    laws = load_laws()
     missing = [p for p in _NEEDS.get(kind, ()) if p not in params]
     if kind not in KINDS:
         raise ParameterError("kind", kind, "one of " + ", ".join(KINDS))
     if missing:
         raise ParameterError(missing[0], None, f"a value (needed to predict {kind})")
     if factor is None:
-        factor = machine_factor(model.reference_seconds)
+        factor = machine_factor(laws.reference_seconds)
     if kind in ("sigma", "enclosure"):
-        if params.get("model") is not None:  # the model says how it computes (CostHint)
+        if params.get("model") is not None:  # the laws says how it computes (CostHint)
             hint = params["model"].cost_hint()
-            return model.predict_model(kind, hint, params["digits"], factor=factor)
-        return model.predict(kind, params["digits"], factor=factor)
+            return laws.predict_model(kind, hint, params["digits"], factor=factor)
+        return laws.predict(kind, params["digits"], factor=factor)
     if kind == "phi_d":
         from ..core.params import exact
 
-        return model.phi_d["1" if exact(params["d"], "d") == 1 else "d"] * factor
+        return laws.phi_d["1" if exact(params["d"], "d") == 1 else "d"] * factor
     if kind in ("phi", "one_minus_phi"):
-        return model.terms["series"](*_series_work(kind, params)) * factor
+        return laws.terms["series"](*_series_work(kind, params)) * factor
     if kind == "one_minus_phi_asymptotic":
-        return model.terms["saddle"](*_saddle_work(params)) * factor
+        return laws.terms["saddle"](*_saddle_work(params)) * factor
     if kind == "a_n":
-        return model.terms["a_n"](*_a_n_work(params)) * factor
+        return laws.terms["a_n"](*_a_n_work(params)) * factor
     if kind == "a_n_asymptotic":
-        return model.terms["a_n"](*_a_n_work(params | {"n": 1})) * factor
+        return laws.terms["a_n"](*_a_n_work(params | {"n": 1})) * factor
     if kind == "table":
-        return _table_seconds(model, params, factor)
+        return _table_seconds(laws, params, factor)
     if kind == "simulate":
-        return _simulate_seconds(model, params, factor)
-    return _validate_seconds(model, params, factor)
+        return _simulate_seconds(laws, params, factor)
+    return _validate_seconds(laws, params, factor)
 
 
 _NEEDS = {
@@ -949,7 +949,7 @@ def calibrate(path=None) -> dict:
     data["fits"] = fit_all(data["terms"])
     if path is not None:
         write_atomic(path, json.dumps(data, indent=1) + "\n")
-        load_model.cache_clear()
+        load_laws.cache_clear()
     return data
 
 
@@ -1154,5 +1154,22 @@ def calibrate_models(path=None) -> dict:
     }
     if path is not None:
         write_atomic(path, json.dumps(data, indent=1) + "\n")
-        load_model.cache_clear()
+        load_laws.cache_clear()
     return data
+
+
+_RENAMED = {"CostModel": "CostLaws", "load_model": "load_laws"}  # "model" is a collision model
+
+
+def __getattr__(name: str):
+    """The old names of :class:`CostLaws` and :func:`load_laws`, with a DeprecationWarning."""
+    if name in _RENAMED:
+        import warnings
+
+        warnings.warn(
+            f"{name} is now {_RENAMED[name]} (a model is a collision model)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return globals()[_RENAMED[name]]
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
