@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parent.parent
 BINS_SCENE = """
 [scene]
 name = "{name}"
-model = "bins"
+engine = "bins"
 {method}
 d = 1
 lam = 1.0
@@ -45,7 +45,7 @@ snapshots = [2.05, 2.1, 2.15, 2.2, 2.25, 2.3]
 SCAN_SCENE = """
 [scene]
 name = "scan-small"
-model = "gas"
+engine = "gas"
 d = 1
 lam = 0.0
 r = 0.0
@@ -283,7 +283,7 @@ def test_write_result_writes_the_figure_as_svg(tmp_path):
     res = simulate(
         scene_from_dict(
             {
-                "scene": {"model": "cascade", "d": 3, "lines": 2000},
+                "scene": {"engine": "cascade", "d": 3, "lines": 2000},
                 "observe": {"distribution": True},
             }
         )

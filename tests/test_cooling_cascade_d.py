@@ -30,7 +30,7 @@ MEAN_RATE = {
 def _cooling(d, lam, lines, **extra):
     data = {
         "scene": {
-            "model": "cascade",
+            "engine": "cascade",
             "d": d,
             "lam": lam,
             "lines": lines,

@@ -137,7 +137,7 @@ def test_cascade_engine_draws_from_the_collision_model(monkeypatch):
 
     monkeypatch.setattr(PaperModel, "sample_stretches", spy)
     scene = scene_from_dict(
-        {"scene": {"model": "cascade", "d": 3, "lines": 40, "batches": 2, "v_min": 1e-2}}
+        {"scene": {"engine": "cascade", "d": 3, "lines": 40, "batches": 2, "v_min": 1e-2}}
     )
     res = simulate(scene)
     assert sum(calls) == res["events"]  # every event's speeds came from the model
@@ -167,7 +167,7 @@ def test_bins_refuse_other_collision_models(monkeypatch):
 
     s = scene_from_dict(
         {
-            "scene": {"model": "bins", "d": 1, "duration": 2.0},
+            "scene": {"engine": "bins", "d": 1, "duration": 2.0},
             "effects": {"injection": {"kind": "maxwellian", "rate": 0.01}, "switch_off": {"at": 1}},
             "observe": {"snapshots": [1.5, 2.0]},
         }
@@ -180,7 +180,7 @@ def test_bins_refuse_other_collision_models(monkeypatch):
 def test_interrupted_gas_run_is_strict_json_and_says_why():
     scene = scene_from_dict(
         {
-            "scene": {"model": "gas", "d": 2, "particles": 500, "duration": 20.0, "warmup": 0.5},
+            "scene": {"engine": "gas", "d": 2, "particles": 500, "duration": 20.0, "warmup": 0.5},
             "effects": {"injection": {"kind": "lottery", "rate": 0.01}},
             "observe": {"tail_exponent": True, "cutoff": True, "snapshots": [1.0]},
         }
@@ -214,7 +214,9 @@ def test_finish_says_when_the_interval_excludes_the_theory():
 
 
 def test_collisions_per_second_excludes_compilation():
-    scene = scene_from_dict({"scene": {"model": "gas", "d": 2, "particles": 2000, "duration": 5.0}})
+    scene = scene_from_dict(
+        {"scene": {"engine": "gas", "d": 2, "particles": 2000, "duration": 5.0}}
+    )
     res = simulate(scene)
     assert res["compile_seconds"] > 0
     run_seconds = res["wall_seconds"] - res["compile_seconds"]

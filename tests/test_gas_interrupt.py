@@ -30,7 +30,7 @@ ROOT = Path(__file__).resolve().parents[1]
 LONG_SCENE = """\
 [scene]
 name = "long-gas"
-model = "gas"
+engine = "gas"
 d = 2
 lam = 1.0
 r = 0.0

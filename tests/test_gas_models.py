@@ -242,7 +242,7 @@ def test_mixture_conserves_momentum_and_energy_ledger_with_injection():
 
 # -------------------------------------------------------------- scenes ----
 def gas_scene(collision, **scene):
-    base = {"model": "gas", "d": 2, "lam": 1.0, "particles": 400, "duration": 5.0}
+    base = {"engine": "gas", "d": 2, "lam": 1.0, "particles": 400, "duration": 5.0}
     return {
         "scene": {**base, **scene},
         "observe": {"energy": True},
@@ -297,7 +297,7 @@ def test_gas_scene_runs_the_model_of_its_collision_table(table, model):
 def test_bad_tables_are_refused_naming_the_key(table, engine, key):
     data = gas_scene(table, model=engine)
     if engine == "cascade":
-        data["scene"] = {"model": "cascade", "d": 2, "lam": 1}
+        data["scene"] = {"engine": "cascade", "d": 2, "lam": 1}
         data["observe"] = {}
     with pytest.raises(ParameterError, match=rf"^{key} = "):
         scene_from_dict(data)

@@ -245,7 +245,7 @@ def small_run():
     """The crossover engine at N = 20000 (200 tau0 driven): its switch-off record."""
     scene = scene_from_dict(
         {
-            "scene": {"model": "crossover", "d": 2, "particles": 20000, "duration": 230.0},
+            "scene": {"engine": "crossover", "d": 2, "particles": 20000, "duration": 230.0},
             "effects": {"injection": {"kind": "lottery", "rate": 1e-3}, "switch_off": {"at": 200}},
         }
     )

@@ -41,7 +41,7 @@ def _hcs(d, lam, r, particles=20000, duration=40.0, seed=1):
     return scene_from_dict(
         {
             "scene": {
-                "model": "hcs", "d": d, "lam": lam, "r": r, "particles": particles,
+                "engine": "hcs", "d": d, "lam": lam, "r": r, "particles": particles,
                 "duration": duration, "warmup": 0.25, "batches": 10, "seed": seed,
             }
         }
@@ -251,7 +251,7 @@ def test_moment_scale_and_ks_distance():
 def test_crossover_leaves_the_cutoff_form_then_joins_the_hcs():
     scene = scene_from_dict(
         {
-            "scene": {"model": "crossover", "d": 2, "particles": 20000, "duration": 230.0},
+            "scene": {"engine": "crossover", "d": 2, "particles": 20000, "duration": 230.0},
             "effects": {"injection": {"kind": "lottery", "rate": 1e-3}, "switch_off": {"at": 200}},
         }
     )

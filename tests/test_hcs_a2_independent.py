@@ -156,7 +156,7 @@ def test_engine_a2_agrees_with_the_independent_dsmc_at_weak_dissipation():
     scene = scene_from_dict(
         {
             "scene": {
-                "model": "hcs", "d": 2, "lam": 1.0, "r": 0.8, "particles": 10000,
+                "engine": "hcs", "d": 2, "lam": 1.0, "r": 0.8, "particles": 10000,
                 "duration": 60.0, "warmup": 0.25, "batches": 10, "seed": 3,
             }
         }

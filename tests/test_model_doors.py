@@ -302,7 +302,7 @@ def test_a_cascade_scene_runs_a_species_mixture():
     scene = scene_from_dict(
         {
             "scene": {
-                "name": "mix", "model": "cascade", "d": 3, "lam": 0, "r": 0.5, "lines": 8000,
+                "name": "mix", "engine": "cascade", "d": 3, "lam": 0, "r": 0.5, "lines": 8000,
                 "batches": 10, "v_min": 1e-6, "seed": 3,
             },
             "collision": {"masses": [1, 3], "fractions": ["0.8", "0.2"]},
@@ -326,7 +326,7 @@ def test_a_gas_only_key_is_refused_by_name_where_no_engine_runs_it():
     with pytest.raises(ct.ParameterError, match=r"collision\.angle_law"):
         scene_from_dict(
             {
-                "scene": {"name": "x", "model": "gas", "d": 2, "lam": 1},
+                "scene": {"name": "x", "engine": "gas", "d": 2, "lam": 1},
                 "collision": {"angle_law": "power:1"},
             }
         )

@@ -12,7 +12,7 @@ from cascade_theory.sim.scene import scene_from_dict
 
 
 def cascade_scene(collision: dict, **scene) -> dict:
-    base = {"model": "cascade", "d": 3, "lam": 1, "lines": 50000, "batches": 10, "v_min": 1e-4}
+    base = {"engine": "cascade", "d": 3, "lam": 1, "lines": 50000, "batches": 10, "v_min": 1e-4}
     return {"scene": {**base, **scene}, "observe": {"tail_exponent": True}, "collision": collision}
 
 
@@ -57,6 +57,6 @@ def test_bad_tables_name_the_key(table, key):
 
 def test_bins_scene_refuses_the_table():
     """The gas reads [collision] now (tests/test_gas_models.py); the bins still refuse it."""
-    data = cascade_scene({"restitution": "uniform:0:0.5"}, model="bins", d=1)
+    data = cascade_scene({"restitution": "uniform:0:0.5"}, engine="bins", d=1)
     with pytest.raises(ParameterError, match=r"^collision = "):
         scene_from_dict(data)

@@ -65,3 +65,25 @@ def test_the_cost_laws_old_names_warn(old, new):
 
     with pytest.warns(DeprecationWarning, match=new):
         assert getattr(prediction, old) is getattr(prediction, new)
+
+
+def test_a_scene_names_its_engine_and_the_old_key_still_reads():
+    from cascade_theory.core.params import ParameterError
+    from cascade_theory.sim.scene import load_scene, scene_from_dict
+
+    new = scene_from_dict({"scene": {"engine": "cascade", "d": 3, "lam": 1}})
+    with pytest.warns(DeprecationWarning, match=r"scene\.engine"):
+        old = scene_from_dict({"scene": {"model": "cascade", "d": 3, "lam": 1}})
+    assert old == new and new.engine == "cascade"
+    with pytest.warns(DeprecationWarning, match=r"Scene\.engine"):
+        assert new.model == "cascade"
+    with pytest.raises(ParameterError, match=r"^scene\.model = "):
+        scene_from_dict({"scene": {"engine": "gas", "model": "gas"}})
+    # the built-in scenes use the new key: none of them warns
+    from cascade_theory.sim.scene import builtin_scenes
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert {load_scene(name).engine for name in builtin_scenes()} == {
+            "gas", "cascade", "bins", "hcs", "crossover"
+        }  # fmt: skip

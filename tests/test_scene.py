@@ -5,7 +5,7 @@ from cascade_theory.sim.scene import DEFAULTS, builtin_scenes, load_scene, scene
 
 
 def test_defaults_are_filled_and_echoed():
-    s = scene_from_dict({"scene": {"name": "x", "model": "cascade", "d": 3}})
+    s = scene_from_dict({"scene": {"name": "x", "engine": "cascade", "d": 3}})
     echoed = s.as_dict()
     assert echoed["scene"]["lines"] == DEFAULTS["scene"]["lines"]
     assert echoed["effects"] == {} and echoed["observe"]["tail_exponent"] is False
@@ -15,8 +15,8 @@ def test_defaults_are_filled_and_echoed():
     ("data", "needle"),
     [
         ({"scene": {"colour": 1}}, "scene.colour"),
-        ({"scene": {"model": "fluid"}}, "scene.model"),
-        ({"scene": {"model": "gas", "d": 4}}, "scene.d"),
+        ({"scene": {"engine": "fluid"}}, "scene.engine"),
+        ({"scene": {"engine": "gas", "d": 4}}, "scene.d"),
         ({"scene": {"r": 1.0}}, "scene.r"),
         ({"scene": {"lam": 1.5}}, "scene.lam"),
         ({"scene": {"particles": 1}}, "scene.particles"),
@@ -77,7 +77,7 @@ def test_misspelt_key_gets_a_suggestion():
 
 
 def test_integer_valued_floats_are_integers():
-    s = scene_from_dict({"scene": {"model": "cascade", "d": 3, "lines": 2e5, "batches": 20.0}})
+    s = scene_from_dict({"scene": {"engine": "cascade", "d": 3, "lines": 2e5, "batches": 20.0}})
     assert s.lines == 200000 and isinstance(s.lines, int) and s.batches == 20
     with pytest.raises(ParameterError, match="an integer"):
         scene_from_dict({"scene": {"lines": 2.5e0}})
@@ -86,7 +86,7 @@ def test_integer_valued_floats_are_integers():
 def test_r_as_an_exact_decimal_string():
     from fractions import Fraction
 
-    s = scene_from_dict({"scene": {"model": "cascade", "d": 3, "r": "0.3"}})
+    s = scene_from_dict({"scene": {"engine": "cascade", "d": 3, "r": "0.3"}})
     assert s.r == 0.3 and s.r_exact == "0.3" and s.collision.r == Fraction(3, 10)
     assert s.as_dict()["scene"]["r"] == "0.3"
     with pytest.raises(ParameterError, match=r"scene\.r = zero"):

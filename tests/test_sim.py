@@ -12,7 +12,7 @@ from cascade_theory.sim.scene import scene_from_dict
 
 def gas_scene(**kw):
     base = {
-        "scene": {"model": "gas", "d": 2, "lam": 1.0, "particles": 2000, "duration": 20.0},
+        "scene": {"engine": "gas", "d": 2, "lam": 1.0, "particles": 2000, "duration": 20.0},
         "observe": {"energy": True},
     }
     for key, value in kw.items():
@@ -37,7 +37,7 @@ def test_maxwellian_injection_and_switch_off():
     res = simulate(
         scene_from_dict(
             {
-                "scene": {"model": "gas", "d": 1, "lam": 1.0, "particles": 2000, "duration": 40.0},
+                "scene": {"engine": "gas", "d": 1, "lam": 1.0, "particles": 2000, "duration": 40.0},
                 "effects": {
                     "injection": {"kind": "maxwellian", "rate": 0.01, "temperature": 100.0},
                     "switch_off": {"at": 20.0},
@@ -57,7 +57,7 @@ def test_same_seed_same_result_bit_for_bit():
     scene = scene_from_dict(
         {
             "scene": {
-                "model": "gas",
+                "engine": "gas",
                 "d": 2,
                 "lam": 1.0,
                 "particles": 3000,
@@ -76,7 +76,7 @@ def test_same_seed_same_result_bit_for_bit():
 
 def test_unasked_observables_cost_nothing():
     res = simulate(
-        scene_from_dict({"scene": {"model": "gas", "d": 2, "particles": 500, "duration": 2.0}})
+        scene_from_dict({"scene": {"engine": "gas", "d": 2, "particles": 500, "duration": 2.0}})
     )
     for key in ("histogram", "energy_series", "sigma_estimate", "lorentzian", "snapshots"):
         assert key not in res
@@ -203,7 +203,7 @@ def test_scan_scene_fits_exponents():
 
     scene = scene_from_dict(
         {
-            "scene": {"model": "gas", "d": 1, "lam": 0.0, "particles": 3000, "duration": 200.0},
+            "scene": {"engine": "gas", "d": 1, "lam": 0.0, "particles": 3000, "duration": 200.0},
             "effects": {"injection": {"kind": "lottery", "rate": 1e-2}},
             "scan": {"rates": [1e-2, 3e-3]},
         }
@@ -219,7 +219,7 @@ def test_cooling_cascade_collapses_onto_phi(lam):
     scene = scene_from_dict(
         {
             "scene": {
-                "model": "cascade",
+                "engine": "cascade",
                 "d": 1,
                 "lam": lam,
                 "lines": 20000,
@@ -260,7 +260,7 @@ def test_bins_scene_refusals():
 
     s = scene_from_dict(
         {
-            "scene": {"model": "bins", "d": 1, "duration": 2.0},
+            "scene": {"engine": "bins", "d": 1, "duration": 2.0},
             "effects": {"injection": {"kind": "lottery", "rate": 0.01}},
         }
     )
@@ -295,7 +295,7 @@ def test_scene_method_keys():
     from cascade_theory.core.params import ParameterError
 
     with pytest.raises(ParameterError, match=r"scene\.method"):
-        scene_from_dict({"scene": {"model": "bins", "d": 1, "method": "exact"}})
+        scene_from_dict({"scene": {"engine": "bins", "d": 1, "method": "exact"}})
 
 
 def _pair_sum(u, power):

@@ -32,7 +32,7 @@ def gas_scene(d, lam, r, particles, seed=7):
         {
             "scene": {
                 "name": "physics",
-                "model": "gas",
+                "engine": "gas",
                 "d": d,
                 "lam": lam,
                 "r": r,
@@ -185,7 +185,7 @@ def test_injection_follows_the_scene_rate(d):
     rate, temperature, n, duration = 0.1, 50.0, 5000, 30.0  # about 9000 injections
     scene = scene_from_dict(
         {
-            "scene": {"model": "gas", "d": d, "lam": 0.0, "particles": n, "duration": duration},
+            "scene": {"engine": "gas", "d": d, "lam": 0.0, "particles": n, "duration": duration},
             "effects": {
                 "injection": {"kind": "maxwellian", "rate": rate, "temperature": temperature}
             },
@@ -207,7 +207,7 @@ def cascade_exponent(d, lam, r, lines=30000, seed=5):
         {
             "scene": {
                 "name": "tail",
-                "model": "cascade",
+                "engine": "cascade",
                 "d": d,
                 "lam": lam,
                 "r": r,
@@ -247,7 +247,7 @@ def gas_exponent(r, particles=10000, rate=3e-4):
         {
             "scene": {
                 "name": "tail",
-                "model": "gas",
+                "engine": "gas",
                 "d": 2,
                 "lam": 0.0,
                 "r": r,

@@ -25,7 +25,7 @@ from tests.laws import ConstantLaw
 
 
 def _scene(d=3, lines=20000, batches=10, v_min=1e-6, law="viscoelastic:0.9:0"):
-    sc = {"model": "cascade", "d": d, "lam": 1, "lines": lines, "batches": batches, "v_min": v_min}
+    sc = {"engine": "cascade", "d": d, "lam": 1, "lines": lines, "batches": batches, "v_min": v_min}
     return scene_from_dict(
         {"scene": sc, "collision": {"restitution": law}, "observe": {"tail_exponent": True}}
     )

@@ -1501,7 +1501,7 @@ def _simulate_replicas(args: argparse.Namespace, scene) -> int:
 
 def _ensemble_summary(data: dict) -> str:
     name = data["scene"]["scene"]["name"]
-    lines = [f"scene {name} ({data['model']}), {data['replicas']} replicas"]
+    lines = [f"scene {name} ({data['engine']}), {data['replicas']} replicas"]
     for row in data["per_replica"]:
         est = row["sigma_estimate"]
         lines.append(f"  seed {row['seed']}: sigma = {est:.5f}" if est is not None else
@@ -1547,7 +1547,7 @@ _SUMMARY_KEYS = (
 
 
 def _summary(result: dict) -> str:
-    lines = [f"scene {result['scene']['scene']['name']} ({result['model']})"]
+    lines = [f"scene {result['scene']['scene']['name']} ({result['engine']})"]
     for key in _SUMMARY_KEYS:
         if key in result:
             value = result[key]
@@ -1584,7 +1584,7 @@ def _cmd_scenes(args: argparse.Namespace) -> int:
         s = load_scene(name)
         inj = s.injection["kind"] if s.injection else "no injection"
         took = f"~{s.typical_seconds:.0f} s" if s.typical_seconds is not None else "time unknown"
-        print(f"{name:34s} {s.model:8s} d={s.d} lam={s.lam:g} r={s.r:g}  {inj:12s} {took:>8s}")
+        print(f"{name:34s} {s.engine:8s} d={s.d} lam={s.lam:g} r={s.r:g}  {inj:12s} {took:>8s}")
         if s.description:
             print(f"{'':34s} {s.description}")
     return 0
@@ -1760,7 +1760,7 @@ def _sim_line(r) -> str:
             f"{r.plain_acceptance:.3g}); ratio {r.ratio_to_plain:.1f}"
         )
     return (
-        f"sigma error, {r.model}: work {r.work:g}, {r.seconds:.2f} s, "
+        f"sigma error, {r.engine}: work {r.work:g}, {r.seconds:.2f} s, "
         f"95% half-width {r.half_width:.3g}, |error| {r.error:.3g}"
     )
 

@@ -155,7 +155,7 @@ class GasRate:
 class SimError:
     """The 95% half-width of a simulated sigma and its error, against wall time."""
 
-    model: str
+    engine: str
     work: float
     seconds: float
     half_width: float
@@ -673,7 +673,7 @@ def _gas_rate(lam: float, name: str, quick: bool) -> GasRate:
 
 
 def _sim_error(
-    model: str, scene: str, key: str, work: float, injection_rate: float | None = None, **extra
+    engine: str, scene: str, key: str, work: float, injection_rate: float | None = None, **extra
 ) -> list[SimError]:
     """The scene with ``[scene] key = work``: its 95% half-width and error (none if no fit)."""
     from ..sim.run import simulate
@@ -690,7 +690,7 @@ def _sim_error(
         return []
     half = (res["sigma_ci_stat"][1] - res["sigma_ci_stat"][0]) / 2
     error = abs(res["sigma_estimate"] - res["sigma_theory"])
-    return [SimError(model, work, res["wall_seconds"], half, error)]
+    return [SimError(engine, work, res["wall_seconds"], half, error)]
 
 
 def _cost_cases(quick: bool) -> list[tuple[str, str, dict, Callable[[], object]]]:
@@ -1043,7 +1043,7 @@ def _md_sim(rep: BenchReport) -> list[str]:
     ]
     lines = ["## Simulations", "", *_table(header, body)]
     if se:
-        err = [(r.model, f"{r.work:g}", _g(r.seconds), _g(r.half_width), _g(r.error)) for r in se]
+        err = [(r.engine, f"{r.work:g}", _g(r.seconds), _g(r.half_width), _g(r.error)) for r in se]
         lines += [
             "",
             "The sigma uncertainty against CPU time (dotted: t^-1/2, the ideal):",
@@ -1184,12 +1184,12 @@ def _fig_sim(rep: BenchReport, folder: Path) -> list[Path]:
     if not se:
         return []
     fig, ax = figure((5.2, 4))
-    for model in ("cascade", "gas"):
-        sel = [r for r in se if r.model == model]
+    for engine in ("cascade", "gas"):
+        sel = [r for r in se if r.engine == engine]
         if sel:
             t = np.array([r.seconds for r in sel])
             hw = np.array([r.half_width for r in sel])
-            ax.loglog(t, hw, "o-", label=f"{model}: 95% half-width")
+            ax.loglog(t, hw, "o-", label=f"{engine}: 95% half-width")
             ax.loglog(t, hw[0] * (t / t[0]) ** -0.5, ":", color="0.5")
     ax.set_xlabel("wall seconds")
     ax.set_ylabel("sigma uncertainty")

@@ -542,9 +542,9 @@ def _table_seconds(laws: CostLaws, params: dict, factor: float) -> float:
 
 def _scene_work(scene) -> float:
     """Units of work of a scene: particles x duration (gas), lines (cascade), duration (bins)."""
-    if scene.model == "gas":
+    if scene.engine == "gas":
         return float(scene.particles) * scene.duration
-    if scene.model == "cascade":
+    if scene.engine == "cascade":
         return float(scene.lines)
     return float(scene.duration)
 
@@ -567,7 +567,7 @@ def cascade_work(scene) -> float | None:
     True
     """
     plain = not (scene.effects or scene.collision_table or scene.scan)
-    if scene.model != "cascade" or not plain:
+    if scene.engine != "cascade" or not plain:
         return None
     return float(scene.lines) * math.log(1.0 / scene.v_min)
 
@@ -584,7 +584,7 @@ def _scene_seconds(laws: CostLaws, scene, factor: float) -> float:
             return reference.typical_seconds * _scene_work(scene) / _scene_work(reference)
     if scene.typical_seconds is not None:
         return float(scene.typical_seconds)
-    return laws.rates[f"sim_{scene.model}"] * _scene_work(scene)
+    return laws.rates[f"sim_{scene.engine}"] * _scene_work(scene)
 
 
 def _simulate_seconds(laws: CostLaws, params: dict, factor: float) -> float:
@@ -851,7 +851,7 @@ def _calibrate_rates(sigma_60: float, reference: float) -> dict:
         per_work = sorted(
             s.typical_seconds / _scene_work(s)
             for s in scenes
-            if s.model == kind and s.typical_seconds
+            if s.engine == kind and s.typical_seconds
         )
         rates[f"sim_{kind}"] = per_work[len(per_work) // 2]
     return rates

@@ -433,14 +433,14 @@ def sim_result_html(result, *, figure: bool = True) -> str:
 
     Examples
     --------
-    >>> res = {"scene": {"scene": {"name": "s"}}, "model": "cascade", "sigma_estimate": 5.2,
+    >>> res = {"scene": {"scene": {"name": "s"}}, "engine": "cascade", "sigma_estimate": 5.2,
     ...        "sigma_ci": [5.1, 5.3], "sigma_theory": 5.23}
     >>> "theory inside the interval: yes" in sim_result_html(res)
     True
     """
     name = _scene_table(result).get("name", "")
     rows = [[_e(k), _e(f"{v:.6g}")] for k, v in _summary_rows(result)]
-    head = f"<b>{_e(name)}</b> ({_e(_get(result, 'model', ''))})"
+    head = f"<b>{_e(name)}</b> ({_e(_get(result, 'engine', ''))})"
     if _get(result, "partial"):
         head += " <b>partial: interrupted</b>"
     ci, theory = _get(result, "sigma_ci"), _get(result, "sigma_theory")

@@ -252,7 +252,7 @@ def run_cascade(scene: Scene, progress: Callable[[int, int], None] | None = None
     Examples
     --------
     >>> from cascade_theory.sim.scene import scene_from_dict
-    >>> s = scene_from_dict({"scene": {"model": "cascade", "d": 3, "lam": 1, "lines": 4000,
+    >>> s = scene_from_dict({"scene": {"engine": "cascade", "d": 3, "lam": 1, "lines": 4000,
     ...                      "batches": 4, "v_min": 1e-4}, "observe": {"tail_exponent": True}})
     >>> res = run_cascade(s)
     >>> 5.1 < res["sigma_estimate"] < 5.4

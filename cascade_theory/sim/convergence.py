@@ -210,7 +210,7 @@ def _scene_dict(name: str, spec: dict, rate: float, snapshots: int, seed: int) -
     return {
         "scene": {
             "name": f"{name}-{rate:g}",
-            "model": "gas",
+            "engine": "gas",
             "d": spec["d"],
             "lam": spec["lam"],
             "r": 0.0,

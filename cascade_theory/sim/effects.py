@@ -181,12 +181,12 @@ def build_effects(raw: dict, scene: dict | None = None) -> dict[str, Effect]:
     Cross-effect rules: a switch-off needs an injection, except in the cascade,
     where it switches off the source.
     """
-    scene = {"duration": 1e9, "model": "gas", **(scene or {})}
+    scene = {"duration": 1e9, "engine": "gas", **(scene or {})}
     check_keys(raw, EFFECTS, "effects")
     for name, table in raw.items():
         if not isinstance(table, dict):
             raise ParameterError(f"effects.{name}", table, "a table of keys", kind="type")
-    if "switch_off" in raw and "injection" not in raw and scene["model"] != "cascade":
+    if "switch_off" in raw and "injection" not in raw and scene["engine"] != "cascade":
         raise ParameterError(
             "effects.switch_off",
             raw["switch_off"],

@@ -392,7 +392,7 @@ def run(scene, progress: Callable[[int, int], None] | None = None) -> dict:
     Examples
     --------
     >>> from cascade_theory.sim.scene import scene_from_dict
-    >>> s = scene_from_dict({"scene": {"model": "hcs", "d": 3, "lam": 0.0, "r": 0.5,
+    >>> s = scene_from_dict({"scene": {"engine": "hcs", "d": 3, "lam": 0.0, "r": 0.5,
     ...                      "particles": 20000, "duration": 30, "batches": 5}})
     >>> res = run(s)
     >>> res["partial"], bool(abs(res["a2"] - res["a2_exact"]) < 0.1)

@@ -253,7 +253,7 @@ def plot_result(result: dict, path: str | Path) -> list[Path]:
     >>> import tempfile, pathlib
     >>> from cascade_theory.sim.run import simulate
     >>> from cascade_theory.sim.scene import scene_from_dict
-    >>> res = simulate(scene_from_dict({"scene": {"model": "cascade", "d": 3, "lines": 2000},
+    >>> res = simulate(scene_from_dict({"scene": {"engine": "cascade", "d": 3, "lines": 2000},
     ...                                 "observe": {"distribution": True}}))
     >>> [p.suffix for p in plot_result(res, pathlib.Path(tempfile.mkdtemp()) / "f.svg")]
     ['.svg']
@@ -274,7 +274,7 @@ def plot_result(result: dict, path: str | Path) -> list[Path]:
     held = "partial: " + result["partial_reason"] if result.get("partial") else "complete"
     raise ParameterError(
         "result",
-        f"a {result.get('model', '?')} result without figure data ({held})",
+        f"a {result.get('engine', '?')} result without figure data ({held})",
         "a result with a histogram (observe.distribution = true), a gamma scan with its "
         "exponent fit, or cooling snapshots",
     )
@@ -292,7 +292,7 @@ def write_result(
     >>> import tempfile
     >>> from cascade_theory.sim.run import simulate
     >>> from cascade_theory.sim.scene import scene_from_dict
-    >>> res = simulate(scene_from_dict({"scene": {"model": "cascade", "d": 3, "lines": 2000},
+    >>> res = simulate(scene_from_dict({"scene": {"engine": "cascade", "d": 3, "lines": 2000},
     ...                                 "observe": {"distribution": True}}))
     >>> [p.name for p in write_result(res, tempfile.mkdtemp(), figure="f.svg")]
     ['result.json', 'histogram.csv', 'f.svg']
@@ -318,9 +318,9 @@ def _section(scene) -> str:
     """Which part of the report a scene's result belongs to."""
     if scene.scan is not None:
         return "scaling"
-    if scene.model == "bins":
+    if scene.engine == "bins":
         return "bins"
-    if scene.model == "cascade" and scene.switch_off is not None:
+    if scene.engine == "cascade" and scene.switch_off is not None:
         return "cooling"
     return "sigma"
 
@@ -341,7 +341,7 @@ def validation_scenes(quick: bool = False) -> dict[str, list[str]]:
 
     scenes = [load_scene(name) for name in builtin_scenes()]
     chosen = [s for s in scenes if s.validate == "quick" or (s.validate is True and not quick)]
-    chosen.sort(key=lambda s: (s.model != "cascade", s.model, s.d, s.r, s.lam, s.name))
+    chosen.sort(key=lambda s: (s.engine != "cascade", s.engine, s.d, s.r, s.lam, s.name))
     return {sec: [s.name for s in chosen if _section(s) == sec] for sec in _SECTIONS}
 
 
@@ -394,7 +394,7 @@ def _sigma_row(res: dict) -> str:
     else:
         work = f"{res['events']:.3g} events"
     return (
-        f"| {sc['name']} | {res['model']} | {sc['d']} | {float(sc['lam']):g} | "
+        f"| {sc['name']} | {res['engine']} | {sc['d']} | {float(sc['lam']):g} | "
         f"{float(sc['r']):g} | {est} | {interval} | {_fmt(th)} | {rel_s} | {_covers(res)} | "
         f"{work} | {res['wall_seconds']:.1f} |"
     )

@@ -129,7 +129,7 @@ def sigma_theory(scene: Scene) -> float | None:
     Examples
     --------
     >>> from cascade_theory.sim.scene import scene_from_dict
-    >>> base = {"model": "gas", "d": 2, "lam": 0.0, "r": 0.0, "particles": 100, "duration": 1.0}
+    >>> base = {"engine": "gas", "d": 2, "lam": 0.0, "r": 0.0, "particles": 100, "duration": 1.0}
     >>> round(sigma_theory(scene_from_dict({"scene": base})), 5)  # Eq. (main), 2D Maxwell
     3.1952
     >>> table = {"collision": {"restitution": "uniform:0:0.5"}}
@@ -159,8 +159,8 @@ def simulate(scene: Scene | str, progress: Callable[[int, int], None] | None = N
     if scene.scan is not None:
         return Result(finish(_run_scan(scene, progress)))
     # the result is a SimResult (a TypedDict: a plain dict for JSON and the CLI)
-    out = engine(scene.model).run(scene, progress)
-    result = {"scene": scene.as_dict(), "model": scene.model, **out}
+    out = engine(scene.engine).run(scene, progress)
+    result = {"scene": scene.as_dict(), "engine": scene.engine, **out}
     if scene.observe.get("tail_exponent") and (theory := sigma_theory(scene)) is not None:
         result["sigma_theory"] = theory
     if not scene.observe.get("distribution"):
@@ -205,8 +205,8 @@ class Result(dict):
 
     Examples
     --------
-    >>> res = Result({"model": "cascade", "sigma_estimate": 5.2})
-    >>> res["model"], isinstance(res, dict)
+    >>> res = Result({"engine": "cascade", "sigma_estimate": 5.2})
+    >>> res["engine"], isinstance(res, dict)
     ('cascade', True)
     """
 
@@ -252,7 +252,7 @@ def _run_scan(scene: Scene, progress) -> dict:
     """
     start = time.perf_counter()
     rows, stop = _scan_rows(scene, progress)
-    out: dict = {"scene": scene.as_dict(), "model": "gas", "scan": rows}
+    out: dict = {"scene": scene.as_dict(), "engine": "gas", "scan": rows}
     if len(rows) >= 2:
         out.update(_scan_fit(scene, rows))
     else:
@@ -519,7 +519,7 @@ def _ensemble_result(scene: Scene, seeds: list[int], results: list[dict], wall: 
     rows = [{"seed": s, **{k: r.get(k) for k in keys}} for s, r in zip(seeds, results, strict=True)]
     out: dict = {
         "scene": scene.as_dict(),
-        "model": scene.model,
+        "engine": scene.engine,
         "replicas": len(seeds),
         "seeds": seeds,
         "per_replica": rows,

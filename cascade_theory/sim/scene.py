@@ -48,7 +48,7 @@ from .effects import Effect, build_effects, check_keys, check_number
 __all__ = [
     "COLLISION_KEYS",
     "DEFAULTS",
-    "MODELS",
+    "ENGINE_NAMES",
     "Scene",
     "builtin_scenes",
     "load_scene",
@@ -58,7 +58,7 @@ __all__ = [
 DEFAULTS: dict = {
     "scene": {
         "name": "unnamed",
-        "model": "gas",
+        "engine": "gas",
         "d": 2,
         "lam": 1.0,
         "r": 0.0,
@@ -87,7 +87,8 @@ DEFAULTS: dict = {
     },
 }
 
-MODELS = ("gas", "cascade", "bins", "hcs", "crossover")
+ENGINE_NAMES = ("gas", "cascade", "bins", "hcs", "crossover")
+"""The engines a scene can name (``engine = "gas"``; :data:`~cascade_theory.sim.run.ENGINES`)."""
 COLLISION_KEYS = ("restitution", "angle_law", "masses", "fractions", "radii")
 """Keys of the ``[collision]`` table (models of :mod:`cascade_theory.collision`)."""
 _SCENE_KEYS = tuple(k for k in DEFAULTS["scene"] if k not in ("description", "typical_seconds"))
@@ -104,7 +105,7 @@ class Scene:
     """
 
     name: str
-    model: str
+    engine: str
     d: int | float
     lam: float
     r: float
@@ -126,6 +127,14 @@ class Scene:
     typical_seconds: float | None = None
     validate: bool | str = False
     collision_table: dict = field(default_factory=dict)
+
+    @property
+    def model(self) -> str:
+        """The engine's old name (deprecated: :attr:`engine`; a model is a collision model)."""
+        import warnings
+
+        warnings.warn("Scene.model is now Scene.engine", DeprecationWarning, stacklevel=2)
+        return self.engine
 
     @property
     def injection(self) -> Effect | None:
@@ -234,24 +243,45 @@ def _check_collision_engine(model, table: dict, engine: str) -> None:
 def _check_model(sc: dict) -> None:
     if not isinstance(sc["name"], str) or not sc["name"]:
         raise ParameterError("scene.name", sc["name"], "a non-empty string")
-    if sc["model"] not in MODELS:
-        raise ParameterError("scene.model", sc["model"], "one of " + ", ".join(MODELS))
-    if sc["model"] in ("gas", "hcs", "crossover"):
+    if sc["engine"] not in ENGINE_NAMES:
+        raise ParameterError("scene.engine", sc["engine"], "one of " + ", ".join(ENGINE_NAMES))
+    if sc["engine"] in ("gas", "hcs", "crossover"):
         if sc["d"] not in (1, 2, 3) or isinstance(sc["d"], bool):
-            raise ParameterError("scene.d", sc["d"], "1, 2 or 3 for the gas model")
-    elif sc["model"] == "bins":
+            raise ParameterError("scene.d", sc["d"], "1, 2 or 3 for the gas engine")
+    elif sc["engine"] == "bins":
         if sc["d"] != 1:
-            raise ParameterError("scene.d", sc["d"], "1 for the bins model")
+            raise ParameterError("scene.d", sc["d"], "1 for the bins engine")
     else:
         check_number(sc["d"], "scene.d", 1, 1000)
 
 
+def _renamed_engine(raw: dict) -> dict:
+    """``model = "gas"`` (the old name of the key) read as ``engine``, with a warning."""
+    if "model" not in raw:
+        return raw
+    if "engine" in raw:
+        raise ParameterError(
+            "scene.model",  # the old key, next to the new one
+            raw["model"],
+            "left out when scene.engine is given (the key's old name)",
+        )
+    import warnings
+
+    warnings.warn(
+        'scene.model is now scene.engine (engine = "gas"); "model" means a collision model',
+        DeprecationWarning,
+        stacklevel=4,
+    )
+    return {("engine" if k == "model" else k): v for k, v in raw.items()}
+
+
 def _check_scene(raw: dict) -> dict:
     """The ``[scene]`` table with defaults filled in, every value checked."""
+    raw = _renamed_engine(raw)
     check_keys(raw, DEFAULTS["scene"], "scene")
     sc = {**DEFAULTS["scene"], **raw}
     _check_model(sc)
-    if sc["model"] == "cascade":  # soft potentials -1 < lam < 0 run on the linear cascade
+    if sc["engine"] == "cascade":  # soft potentials -1 < lam < 0 run on the linear cascade
         check_number(sc["lam"], "scene.lam", -1, 1, lo_open=True)
     else:
         check_number(sc["lam"], "scene.lam", 0, 1)
@@ -299,7 +329,7 @@ def _check_observe(raw: dict, sc: dict) -> dict:
 def _check_scan(raw: dict, sc: dict, effects: dict) -> dict:
     check_keys(raw, ("rates",), "scan")
     rates = raw.get("rates")
-    if "injection" not in effects or sc["model"] != "gas":
+    if "injection" not in effects or sc["engine"] != "gas":
         raise ParameterError("scan", raw, "a gas scene with effects.injection")
     if not isinstance(rates, list) or len(rates) < 2:
         raise ParameterError("scan.rates", rates, "a list of at least two rates")
@@ -313,8 +343,8 @@ def scene_from_dict(data: dict) -> Scene:
 
     Examples
     --------
-    >>> s = scene_from_dict({"scene": {"name": "x", "model": "cascade", "d": 3, "lam": 1}})
-    >>> s.model, s.r, s.injection
+    >>> s = scene_from_dict({"scene": {"name": "x", "engine": "cascade", "d": 3, "lam": 1}})
+    >>> s.engine, s.r, s.injection
     ('cascade', 0.0, None)
     """
     check_keys(data, ("scene", "effects", "observe", "scan", "collision"), "")
@@ -322,7 +352,7 @@ def scene_from_dict(data: dict) -> Scene:
     table = data.get("collision", {})
     if table:
         model = collision_model(table, sc["d"], sc["lam"], sc["r_exact"])  # refuse bad input now
-        _check_collision_engine(model, table, sc["model"])
+        _check_collision_engine(model, table, sc["engine"])
     effects = build_effects(data.get("effects", {}), sc)
     observe = _check_observe(data.get("observe", {}), sc)
     scan = _check_scan(data["scan"], sc, effects) if "scan" in data else None

@@ -215,7 +215,7 @@ def run(scene, progress: Callable[[int, int], None] | None = None) -> dict:
     Examples
     --------
     >>> from cascade_theory.sim.scene import scene_from_dict
-    >>> s = scene_from_dict({"scene": {"model": "gas", "d": 2, "particles": 500,
+    >>> s = scene_from_dict({"scene": {"engine": "gas", "d": 2, "particles": 500,
     ...                      "duration": 2.0}, "observe": {"energy": True}})
     >>> res = run(s)
     >>> bool(res["energy_ledger_error"] < 1e-12), res["partial"]
