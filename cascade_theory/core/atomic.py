@@ -2,9 +2,12 @@
 
 A file is written to a temporary name in its target folder and renamed over
 the target only when complete, so an interrupted or failed write leaves
-nothing half-written.  The final file has the mode an ordinary ``open()``
-would give it (``0666`` masked by the umask), not the ``0600`` of the
-temporary file.
+nothing half-written.  A symlink is written through: the file it points to is
+replaced (in that file's folder) and the link stays a link.  Anything that is
+not a regular file or a new path (a folder, a FIFO, a device, a socket, a
+symlink loop) is refused before anything is written (:func:`output_target`).
+The final file has the mode an ordinary ``open()`` would give it (``0666``
+masked by the umask), not the ``0600`` of the temporary file.
 
 :func:`strict_json` writes JSON that every parser accepts (RFC 8259 has no
 NaN or Infinity): a non-finite number becomes ``null`` and the object says why
@@ -18,11 +21,63 @@ import dataclasses
 import json
 import math
 import os
+import stat
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-__all__ = ["atomic_path", "strict_json", "write_atomic"]
+from .params import ParameterError
+
+__all__ = ["atomic_path", "output_target", "strict_json", "write_atomic"]
+
+_KINDS = (
+    (stat.S_ISDIR, "a folder"),
+    (stat.S_ISFIFO, "a FIFO"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+)
+
+
+def output_target(path: str | Path) -> Path:
+    """The file a write to ``path`` replaces: ``path``, or the end of its symlink chain.
+
+    Refuses (:class:`~cascade_theory.core.params.ParameterError`, before anything is
+    written) a path that exists and is not a regular file, through any symlinks.
+
+    Examples
+    --------
+    >>> import os, tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> (folder / "real.tex").write_text("old") and None
+    >>> os.symlink(folder / "real.tex", folder / "link.tex")
+    >>> output_target(folder / "link.tex") == (folder / "real.tex").resolve()
+    True
+    >>> try:
+    ...     output_target(folder)
+    ... except ValueError as err:
+    ...     print(str(err).replace(str(folder), "FOLDER"))
+    path = FOLDER is not a regular file: allowed a regular file or a new path (a folder)
+    """
+    path = Path(path)
+    target = Path(os.path.realpath(path)) if path.is_symlink() else path
+    try:
+        mode = os.stat(target).st_mode
+    except FileNotFoundError:
+        return target  # a new path (or a symlink to one): created in its folder
+    except OSError as err:  # a symlink loop, a component that is not a folder
+        raise _refusal(path, target, err.strerror.lower()) from None
+    if not stat.S_ISREG(mode):
+        kind = next((what for test, what in _KINDS if test(mode)), "not a regular file")
+        raise _refusal(path, target, kind)
+    return target
+
+
+def _refusal(path: Path, target: Path, kind: str) -> ParameterError:
+    via = f"{path} -> {target}, " if target != path else ""
+    return ParameterError(
+        "path", str(path), "a regular file or a new path", f"{via}{kind}", kind="path"
+    )
 
 
 def _umask_mode() -> int:
@@ -35,8 +90,10 @@ def _umask_mode() -> int:
 def atomic_path(path: str | Path) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; rename it over ``path`` when the block succeeds.
 
-    Missing parent folders are created.  On an exception the temporary file
-    is removed and ``path`` is left as it was.
+    Missing parent folders are created.  A symlink is written through (its target
+    is replaced; :func:`output_target` refuses what is not a regular file or a new
+    path).  On an exception the temporary file is removed and ``path`` is left as it
+    was.
 
     Examples
     --------
@@ -47,7 +104,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     >>> target.read_text()
     'done'
     """
-    path = Path(path)
+    path = output_target(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
     os.close(fd)

@@ -82,6 +82,9 @@ class ParameterError(ValueError):
         The allowed range, in words.
     reason : str, optional
         Extra explanation (for example why the range is what it is).
+    kind : str, optional
+        ``"range"`` (the default: out of range), ``"type"`` (not a number) or
+        ``"path"`` (an output path that is not a regular file).
 
     Examples
     --------
@@ -98,7 +101,9 @@ class ParameterError(ValueError):
         self.allowed = allowed
         self.reason = reason
         shown = value if isinstance(value, str) else _shown(value)
-        what = "is out of range" if kind == "range" else "is not a number"
+        what = {"range": "is out of range", "path": "is not a regular file"}.get(
+            kind, "is not a number"
+        )
         message = f"{name} = {shown} {what}: allowed {allowed}"
         if reason:
             message += f" ({reason})"
