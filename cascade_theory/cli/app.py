@@ -115,7 +115,9 @@ def _params(shown: dict[str, str], d, lam, r):
     except ParameterError as exc:
         if exc.name not in shown:
             raise
-        raise ParameterError(exc.name, shown[exc.name], exc.allowed, exc.reason) from None
+        raise ParameterError(
+            exc.name, shown[exc.name], exc.allowed, exc.reason, kind=exc.kind
+        ) from None
 
 
 def _out_path(text: str | None, name: str, *, folder: bool = False) -> Path | None:
@@ -479,7 +481,9 @@ def _models(args: argparse.Namespace) -> list[tuple[tuple[str, str, str], object
             typed = dict(zip(("d", "lam", "r"), shown, strict=True))
             if exc.name not in typed:
                 raise
-            raise ParameterError(exc.name, typed[exc.name], exc.allowed, exc.reason) from None
+            raise ParameterError(
+                exc.name, typed[exc.name], exc.allowed, exc.reason, kind=exc.kind
+            ) from None
         if args.certified and not model.certifiable:
             raise _UsageError(
                 f"cascade-theory: error: --certified: the {model.name} model has no Arb root "

@@ -176,6 +176,8 @@ def parse_law(text: object):
         values, weights = ([x.strip() for x in a.split(",")] for a in (args[0], args[2]))
         return FiniteLaw(values, weights)
     factory = _LAWS.get(name)
+    if factory is None and not args:  # "abc": neither a number nor a law's name
+        raise ParameterError("r", text, _spellings(), kind="type")
     if factory is None:
         raise ParameterError("r", text, _spellings(), "unknown restitution law")
     try:
@@ -399,4 +401,6 @@ def _scene_value(build: Callable, value: object, key: str) -> CollisionModel:
     try:
         return build(value)
     except ParameterError as exc:
-        raise ParameterError(f"{key} ({exc.name})", exc.value, exc.allowed, exc.reason) from None
+        raise ParameterError(
+            f"{key} ({exc.name})", exc.value, exc.allowed, exc.reason, kind=exc.kind
+        ) from None

@@ -83,8 +83,9 @@ class ParameterError(ValueError):
     reason : str, optional
         Extra explanation (for example why the range is what it is).
     kind : str, optional
-        ``"range"`` (the default: out of range), ``"type"`` (not a number) or
-        ``"path"`` (an output path that is not a regular file).
+        ``"range"`` (the default: out of range), ``"type"`` (not a number),
+        ``"path"`` (an output path that is not a regular file) or ``"missing"`` (a
+        file or name that does not exist).
 
     Examples
     --------
@@ -100,10 +101,13 @@ class ParameterError(ValueError):
         self.value = value
         self.allowed = allowed
         self.reason = reason
+        self.kind = kind
         shown = value if isinstance(value, str) else _shown(value)
-        what = {"range": "is out of range", "path": "is not a regular file"}.get(
-            kind, "is not a number"
-        )
+        what = {
+            "range": "is out of range",
+            "path": "is not a regular file",
+            "missing": "does not exist",
+        }.get(kind, "is not a number")
         message = f"{name} = {shown} {what}: allowed {allowed}"
         if reason:
             message += f" ({reason})"
@@ -186,9 +190,17 @@ def warn_inexact(values: dict[str, object], digits: int | None, stacklevel: int 
 
 
 def _shown(value: object) -> str:
-    """``repr(value)``, or six significant digits when it is too long to read (or to make)."""
+    """``repr(value)``, or six significant digits when it is too long to read (or to make).
+
+    A fraction prints as a number (``4``, ``1/3``), not as ``Fraction(4, 1)``.
+
+    Examples
+    --------
+    >>> _shown(Fraction(4)), _shown(Fraction(1, 3)), _shown(0.5), _shown("abc")
+    ('4', '1/3', '0.5', "'abc'")
+    """
     try:
-        text = repr(value)
+        text = str(value) if isinstance(value, Fraction) else repr(value)
     except ValueError:  # an integer beyond Python's str conversion limit
         text = None
     if text is not None and len(text) <= 60:

@@ -389,14 +389,26 @@ def load_scene(scene: str | Path) -> Scene:
 
     Examples
     --------
+    >>> load_scene("cascade-3d-maxwel").d
+    Traceback (most recent call last):
+    ...
+    cascade_theory.core.params.ParameterError: scene = cascade-3d-maxwel does not exist: ...
     >>> load_scene("cascade-3d-maxwell").d
     3
     """
     builtins = builtin_scenes()
     path = builtins.get(str(scene), Path(scene))
     if not path.exists():
+        import difflib
+
+        close = difflib.get_close_matches(Path(str(scene)).stem, sorted(builtins), n=3)
+        hint = f"did you mean {', '.join(close)}? " if close else ""
         raise ParameterError(
-            "scene", str(scene), "a TOML file or a built-in: " + ", ".join(sorted(builtins))
+            "scene",
+            str(scene),
+            "a TOML file or a built-in scene name",
+            f"{hint}cascade-theory scenes lists the {len(builtins)} built-in scenes",
+            kind="missing",
         )
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
