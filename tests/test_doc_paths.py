@@ -27,3 +27,20 @@ def test_the_check_finds_a_moved_module_in_each_form(tmp_path):
         "README.md: cascade_theory/exponent.py",
         "README.md: cascade_theory.cutoff_d.solve_cutoff_d",
     ]
+
+
+def test_the_readme_says_how_to_run_the_notebook_with_what_the_extra_installs():
+    import tomllib
+
+    readme = (ROOT / "README.md").read_text()
+    assert "jupyter execute docs/tutorial.ipynb" in readme  # nbclient's jupyter-execute
+    extra = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert any(dep.startswith("nbclient") for dep in extra["optional-dependencies"]["notebook"])
+
+
+def test_the_simulations_doc_names_every_engine():
+    from cascade_theory.sim.run import ENGINES
+
+    text = (ROOT / "docs" / "simulations.md").read_text()
+    section = text[text.index("**Engines**") :].split("\n\n")[0]
+    assert all(f"`{name}`" in section for name in ENGINES)
