@@ -32,6 +32,7 @@ from .collision import (
 )
 from .collision.species import SpeciesMixture
 from .cooling.cutoff import a_n, dphi, g, h, one_minus_phi, phi
+from .cooling.result import PhiResult, phi_result
 from .core.params import InexactInputWarning, ParameterError, Params
 from .core.precision import VerificationError
 from .driven.exponent import (
@@ -45,6 +46,8 @@ from .driven.exponent import (
     sigma_quasi_elastic,
     sigma_species_certified,
 )
+from .driven.result import SigmaResult, sigma_result
+from .outputs.table_result import TableResult, table_result
 from .outputs.tables import model_table, sigma_table
 
 __all__ = [
@@ -56,11 +59,14 @@ __all__ = [
     "PaperModel",
     "ParameterError",
     "Params",
+    "PhiResult",
     "PowerAngleLaw",
     "RandomRestitutionModel",
     "RestitutionMixture",
+    "SigmaResult",
     "SoftPotentialModel",
     "SpeciesMixture",
+    "TableResult",
     "UniformLaw",
     "VerificationError",
     "a_n",
@@ -72,6 +78,7 @@ __all__ = [
     "parse_model",
     "parse_restitution",
     "phi",
+    "phi_result",
     "quasi_elastic_kappa",
     "register_law",
     "restitution_model",
@@ -81,8 +88,10 @@ __all__ = [
     "sigma_certified_digits",
     "sigma_enclosure",
     "sigma_quasi_elastic",
+    "sigma_result",
     "sigma_species_certified",
     "sigma_table",
+    "table_result",
 ]
 
 # The modules that ``import cascade_theory`` used to load at the top level, now in folders

@@ -42,6 +42,7 @@ __all__ = [
     "enclosure_latex",
     "ledger_html",
     "ledger_to_pandas",
+    "record_html",
     "require",
     "scene_html",
     "sim_figure_png",
@@ -199,6 +200,33 @@ def sweep_to_pandas(rows: Sequence[Mapping[str, str]], *, exact: bool = False):
     """
     headers = list(rows[0]) if rows else ["d", "lam", "r", "sigma"]
     return _columns(headers, [[row[h] for h in headers] for row in rows], exact)
+
+
+# ----------------------------------------------------------------- records ----
+def _record_cell(value: object) -> str:
+    if isinstance(value, float):
+        return _e(f"{value:.3g}")
+    if isinstance(value, dict):
+        return ", ".join(f"{_e(k)}: {_record_cell(v)}" for k, v in value.items())
+    if isinstance(value, list):
+        return _e(f"{len(value)} items")
+    return _e("null" if value is None else value)
+
+
+def record_html(title: str, record: Mapping) -> str:
+    """A result's JSON record (its ``as_record()``) as a two-column HTML table.
+
+    Floats (timings, relative bounds) show three digits; strings (the printed
+    numbers) show every digit; a nested record shows as ``key: value`` pairs.
+
+    Examples
+    --------
+    >>> html_text = record_html("sigma", {"sigma": "4.1492", "seconds": 0.012345})
+    >>> "4.1492" in html_text and "0.0123" in html_text and "<caption>sigma" in html_text
+    True
+    """
+    rows = [[_e(key), _record_cell(value)] for key, value in record.items()]
+    return f"<div>{_html_table(['', ''], rows, title)}</div>"
 
 
 # --------------------------------------------------------------- enclosure ----

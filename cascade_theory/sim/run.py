@@ -37,6 +37,7 @@ __all__ = [
     "COMBINATION",
     "ENGINES",
     "MAX_REPLICAS",
+    "PARTIAL_REASON",
     "Combined",
     "Ensemble",
     "Result",
@@ -45,6 +46,7 @@ __all__ = [
     "engine",
     "finish",
     "replica_seeds",
+    "result_record",
     "sigma_theory",
     "simulate",
     "simulate_ensemble",
@@ -210,6 +212,41 @@ class Result(dict):
     ('cascade', True)
     """
 
+    @property
+    def value(self) -> float | None:
+        """The fitted tail exponent, None when the scene fits none."""
+        return self.get("sigma_estimate")
+
+    @property
+    def bounds(self) -> tuple[float, float] | None:
+        """The 95% interval of the fitted exponent, None when the scene fits none."""
+        ci = self.get("sigma_ci")
+        return None if ci is None else tuple(ci)
+
+    @property
+    def method(self) -> str:
+        """The engine that ran the scene (the scene's ``model`` key)."""
+        return self.get("model")
+
+    @property
+    def seconds(self) -> float | None:
+        """The measured wall time of the run."""
+        return self.get("wall_seconds")
+
+    @property
+    def predicted_seconds(self) -> float | None:
+        """The cost model's prediction of the scene's run (``simulate`` predicts it)."""
+        from ..cost.prediction import predict_seconds
+
+        try:
+            return predict_seconds("simulate", scene=scene_from_dict(self["scene"]))
+        except (KeyError, ParameterError):
+            return None
+
+    def as_record(self) -> dict:
+        """The JSON record of ``cascade-theory simulate --json`` (:func:`result_record`)."""
+        return result_record(self)
+
     def _repr_html_(self) -> str:
         from ..outputs.notebook import sim_result_html
 
@@ -220,6 +257,34 @@ class Result(dict):
         from ..outputs.notebook import sim_result_to_pandas
 
         return sim_result_to_pandas(self, what)
+
+
+PARTIAL_REASON = (
+    "interrupted (SIGINT): every value describes the run up to the interruption; "
+    "values that could not be measured are null"
+)
+"""A partial result's ``partial_reason`` when its engine gives none."""
+
+
+def result_record(result) -> dict:
+    """A simulation result (a mapping or a dataclass) as the JSON record the CLI prints.
+
+    A partial result says why it is partial (the engine's own reason, when it gives one).
+
+    Examples
+    --------
+    >>> result_record({"model": "bins", "partial": True})["partial_reason"][:11]
+    'interrupted'
+    """
+    import dataclasses
+
+    if dataclasses.is_dataclass(result) and not isinstance(result, type):
+        data = dataclasses.asdict(result)
+    else:
+        data = dict(result)
+    if data.get("partial"):
+        data.setdefault("partial_reason", PARTIAL_REASON)
+    return data
 
 
 def finish(result: dict) -> SimResult:
