@@ -8,16 +8,20 @@ from pathlib import Path
 
 import pytest
 
-from cascade_theory.cli import app as cli
+from cascade_theory import cli
 from cascade_theory.cost import bench
 
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "cascade_theory"
-OWNED = ["cli", "bench", "plots", "explore", "tables", "sweep", "apidoc", "atomic"]
+OWNED = [
+    *(f"cli/{p.stem}" for p in sorted((PACKAGE / "cli").glob("*.py"))),
+    *("cost/bench", "outputs/plots", "outputs/explore", "outputs/tables", "driven/sweep"),
+    *("outputs/apidoc", "core/atomic"),
+]
 
 
 def subcommands() -> dict[str, argparse.ArgumentParser]:
-    parser = cli._build_parser()
+    parser = cli.build_parser()
     (action,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
     return dict(action.choices)
 
@@ -26,7 +30,7 @@ def test_commands_defined_once():
     names = [c.name for c in cli.COMMANDS]
     assert len(names) == len(set(names))
     assert list(subcommands()) == names  # the parser is built from the table, nothing else
-    source = (PACKAGE / "cli.py").read_text()
+    source = "".join(p.read_text() for p in (PACKAGE / "cli").glob("*.py"))
     assert source.count("add_parser(") == 1  # no second definition of any command
 
 

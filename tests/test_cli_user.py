@@ -144,7 +144,7 @@ def test_atomic_writer_follows_the_umask(tmp_path, mask):
 def test_cli_table_out_follows_the_umask(tmp_path):
     target = tmp_path / "t.csv"
     script = (
-        "import os, sys; os.umask(0o022); from cascade_theory.cli.app import main; "
+        "import os, sys; os.umask(0o022); from cascade_theory.cli import main; "
         f"sys.exit(main(['table', '--d', '2', '--lam', '1', '--r', '0', '--digits', '6', "
         f"'--format', 'csv', '--workers', '1', '--out', {str(target)!r}]))"
     )

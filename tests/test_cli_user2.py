@@ -68,7 +68,8 @@ rates = [0.1, 0.03, 0.01]
 # The wrapper: install one trigger that sends SIGINT to this process, then run the CLI.
 WRAPPER = """
 import contextlib, os, signal, sys
-import cascade_theory.cli.app as cli
+import cascade_theory.cli as cli
+import cascade_theory.cli.common as cli_common
 from cascade_theory.sim import bins, gas, run
 
 def sigint():
@@ -92,7 +93,7 @@ elif mode == "snapshot":  # any engine: when the n-th progress report arrives
             if done == n:
                 sigint()
         return contextlib.nullcontext(), update
-    cli._progress_bar = bar
+    cli_common.progress_bar = bar
 elif mode == "mc":  # Monte Carlo bins: the n-th kernel call
     bins.monte_carlo_step = after(n, bins.monte_carlo_step)
 elif mode == "scan-engine":  # inside the gas engine's loop, in the n-th run of the scan

@@ -107,7 +107,7 @@ def test_cli_simulate_stops_within_seconds_of_sigint(tmp_path):
     scene.write_text(LONG_SCENE)
     out = tmp_path / "out"
     args = ["simulate", str(scene), "--json", "--out", str(out)]
-    code = f"from cascade_theory.cli.app import main\nsys.exit(main({args!r}))\n"
+    code = f"from cascade_theory.cli import main\nsys.exit(main({args!r}))\n"
     proc, delay = interrupt_after(code, 3.0, tmp_path)
     assert delay < 5.0, f"SIGINT took {delay:.1f} s to stop the gas"
     assert proc.returncode == 130

@@ -151,13 +151,13 @@ def test_bench_dask_without_distributed_is_one_row_that_says_why(monkeypatch):
 def test_bench_terminal_table_shows_skipped_and_unmeasured_rows(capsys):
     """The terminal table (not only the report) takes a row without seconds or speed-up:
     the Dask start row has no speed-up, a skipped row has neither (a TypeError before)."""
-    from cascade_theory.cli import app as cli
+    from cascade_theory.cli import bench as cli
     from cascade_theory.cost import bench
 
     rows = (
         bench.SweepTiming("dask LocalCluster (processes): start", 2, 48, 1000, 0.7, None),
         bench.SweepTiming("dask LocalCluster", 2, 48, 1000, None, None, skipped="not installed"),
     )
-    cli._print_bench(bench.BenchReport(rows, bench.Machine("3.11", "x86_64", 2)))
+    cli.print_bench(bench.BenchReport(rows, bench.Machine("3.11", "x86_64", 2)))
     text = capsys.readouterr().out
     assert "0.7" in text and "skipped" in text and "not installed" in text

@@ -136,7 +136,7 @@ def test_recorded_viscoelastic_run_is_reproduced():
 
 def test_cli_sigma_refuses_a_velocity_dependent_law(capsys):
     """One line on stderr, exit 2, no traceback: r(g_n) has no exponent."""
-    from cascade_theory.cli.app import main
+    from cascade_theory.cli import main
 
     code = main(["sigma", "--d", "3", "--lam", "1", "--r", "viscoelastic:0.9:0"])
     err = capsys.readouterr().err

@@ -149,10 +149,8 @@ class PhiResult:
             out = [f"phi(x={self.x}, lam={self.lam}, d={self.d}, r={self.r}) = {self.phi}"]
             if self.one_minus_phi is not None:
                 out.append(f"1 - phi = {self.one_minus_phi}")
-            return out + [
-                "method: Chebyshev collocation of the d-dimensional cut-off equation "
-                "(docs/cooling.md)"
-            ]
+            method = "Chebyshev collocation of the d-dimensional cut-off equation"
+            return [*out, f"method: {method} (docs/cooling.md)"]
         head = f"phi(x={self.x}, lam={self.lam}) = {self.phi}"
         if self.method == "exact":
             if not single:
@@ -185,7 +183,7 @@ class PhiResult:
 
 
 def phi_point(x: str, lam: str, digits: int, method: str, predicted: float | None) -> PhiResult:
-    """phi at one point of d = 1, r = 0 by ``method`` (``"exact"`` or ``"asymptotic"``)."""
+    """Phi at one point of d = 1, r = 0 by ``method`` (``"exact"`` or ``"asymptotic"``)."""
     from .cutoff import cutoff_series, parse_x
 
     if method == "asymptotic":
@@ -237,7 +235,7 @@ def _phi_asymptotic(x: str, lam: str, digits: int, predicted: float | None) -> P
 
 
 def phi_d_point(x: str, lam: str, P, digits: int, predicted: float | None) -> PhiResult:
-    """phi in d > 1 or r > 0 (``P``: the point's Params), by the solver of cutoff_d."""
+    """Phi in d > 1 or r > 0 (``P``: the point's Params), by the solver of cutoff_d."""
     from .cutoff import parse_x
     from .cutoff_d import one_minus_phi_d, phi_d
 

@@ -118,7 +118,7 @@ def sigma_point(
     certified: bool = False,
     predicted_seconds: float | None = None,
 ) -> SigmaResult:
-    """sigma of ``point`` (a Params: the paper's model; or a collision model), timed.
+    """Sigma of ``point`` (a Params: the paper's model; or a collision model), timed.
 
     ``shown`` is the point as the user typed it (``d``, ``lam``, ``r``).
     """

@@ -235,13 +235,8 @@ class Result(dict):
 
     @property
     def predicted_seconds(self) -> float | None:
-        """The cost model's prediction of the scene's run (``simulate`` predicts it)."""
-        from ..cost.prediction import predict_seconds
-
-        try:
-            return predict_seconds("simulate", scene=scene_from_dict(self["scene"]))
-        except (KeyError, ParameterError):
-            return None
+        """The cost model's prediction, when the caller recorded one (``predicted_seconds``)."""
+        return self.get("predicted_seconds")
 
     def as_record(self) -> dict:
         """The JSON record of ``cascade-theory simulate --json`` (:func:`result_record`)."""
