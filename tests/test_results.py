@@ -200,3 +200,13 @@ def test_simulation_result_record_and_attributes():
         "partial_reason": "the engine's",
     }
     assert "partial_reason" not in result_record({"model": "gas"})
+
+
+def test_ensemble_record_is_the_combination():
+    from cascade_theory.sim.run import Ensemble
+
+    combined = {"scene": {"scene": {"name": "s"}}, "model": "cascade", "replicas": 2,
+                "sigma_estimate": 5.2, "sigma_ci": [5.1, 5.3], "sigma_theory": 5.23}  # fmt: skip
+    ens = Ensemble((1, 2), ({}, {}), combined)
+    assert ens.as_record() is combined  # what simulate --replicas 2 --json prints
+    assert "theory inside the interval: yes" in ens._repr_html_()

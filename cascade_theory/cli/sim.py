@@ -101,7 +101,7 @@ def _simulate_replicas(args: argparse.Namespace, scene) -> int:
         raise ParameterError("replicas", args.replicas, f"an integer from 2 to {MAX_REPLICAS}")
     workers = common.workers_arg(args.workers)
     out = out_path(args.out, "out", folder=True)
-    data = simulate_ensemble(scene, replicas, workers=workers).combined
+    data = simulate_ensemble(scene, replicas, workers=workers).as_record()
     if out is not None:
         from ..core.atomic import write_atomic
 

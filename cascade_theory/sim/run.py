@@ -502,6 +502,15 @@ class Ensemble(Sequence):
         """Replica ``k``'s result."""
         return self.results[k]
 
+    def as_record(self) -> dict:
+        """The JSON record of ``cascade-theory simulate --replicas N --json``: the combination."""
+        return self.combined
+
+    def _repr_html_(self) -> str:
+        from ..outputs.notebook import sim_result_html
+
+        return sim_result_html(self.combined, figure=False)
+
 
 def simulate_ensemble(
     scene: Scene | str,
