@@ -155,10 +155,14 @@ def args_docs(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_docs(args: argparse.Namespace) -> int:
-    """``docs``: check (or ``--write``) docs/api.md and docs/verification.md."""
+    """``docs``: check (or ``--write``) docs/api.md and docs/verification.md.
+
+    The check also reads README.md and docs/*.md for module paths that do not exist.
+    """
     from ..claims import check_all, ledger_markdown
     from ..core.atomic import write_atomic
     from ..outputs.apidoc import api_markdown
+    from ..outputs.doc_paths import missing_paths
 
     files = {
         Path("docs/api.md"): api_markdown(),
@@ -172,5 +176,10 @@ def cmd_docs(args: argparse.Namespace) -> int:
     if stale:
         print(f"cascade-theory: out of date: {', '.join(stale)}", file=sys.stderr)
         return 1
-    print("docs/api.md and docs/verification.md are current")
+    missing = missing_paths(Path("."))
+    if missing:
+        print(f"cascade-theory: the docs name code that does not exist: {'; '.join(missing)}",
+              file=sys.stderr)  # fmt: skip
+        return 1
+    print("docs/api.md and docs/verification.md are current; every path the docs name exists")
     return 0
