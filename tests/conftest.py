@@ -1,3 +1,12 @@
+import contextlib
+import io
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+from types import SimpleNamespace
+
 import flint
 import mpmath
 import pytest
@@ -22,6 +31,85 @@ def _reset_precision():
     assert flint.ctx.prec == 53, "a routine leaked python-flint precision"
     mpmath.mp.dps = 15
     flint.ctx.default()
+
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+class CLI:
+    """``cascade-theory`` as a user meets it: in a subprocess, or in this process.
+
+    ``run(*args)`` is ``python -m cascade_theory ARGS`` in a subprocess (the code under
+    test on ``PYTHONPATH``, the repository as the working directory unless ``cwd`` says
+    otherwise); it returns the ``CompletedProcess`` (``returncode``, ``stdout``,
+    ``stderr``) with the wall time in ``seconds``.  ``env`` entries are added to the
+    environment, and an entry ``None`` removes that variable.  ``popen(*args)`` starts
+    the same command and returns the ``Popen`` (for signals); ``python(*argv)`` and
+    ``python_popen(*argv)`` do the same for this interpreter on a script or ``-c`` code;
+    ``call(*args)`` runs ``main(args)`` in this process (``returncode``, ``stdout``,
+    ``stderr``).
+    """
+
+    root = ROOT
+
+    def environ(self, env=None):
+        full = {**os.environ, "PYTHONPATH": str(ROOT)}
+        for key, value in (env or {}).items():
+            if value is None:
+                full.pop(key, None)
+            else:
+                full[key] = value
+        return full
+
+    def python(self, *argv, stdin=None, env=None, cwd=None, timeout=600, text=True):
+        start = time.perf_counter()
+        out = subprocess.run(
+            [sys.executable, *map(str, argv)],
+            input=stdin,
+            capture_output=True,
+            text=text,
+            timeout=timeout,
+            env=self.environ(env),
+            cwd=cwd or ROOT,
+        )
+        out.seconds = time.perf_counter() - start
+        return out
+
+    def run(self, *args, stdin=None, env=None, cwd=None, timeout=600, text=True):
+        return self.python(
+            "-m", "cascade_theory", *args, stdin=stdin, env=env, cwd=cwd, timeout=timeout, text=text
+        )
+
+    def popen(self, *args, env=None, cwd=None, **kwargs):
+        return self.python_popen("-m", "cascade_theory", *args, env=env, cwd=cwd, **kwargs)
+
+    def python_popen(self, *argv, env=None, cwd=None, **kwargs):
+        return subprocess.Popen(
+            [sys.executable, *map(str, argv)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=self.environ(env),
+            cwd=cwd or ROOT,
+            **kwargs,
+        )
+
+    def call(self, *args):
+        from cascade_theory.cli import main
+
+        stdout, stderr = io.StringIO(), io.StringIO()
+        with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+            try:
+                code = main([str(a) for a in args])
+            except SystemExit as stop:
+                code = stop.code
+        return SimpleNamespace(returncode=code, stdout=stdout.getvalue(), stderr=stderr.getvalue())
+
+
+@pytest.fixture(scope="session")
+def cli():
+    """The one way the tests run the command line (see :class:`CLI`)."""
+    return CLI()
 
 
 @pytest.fixture(scope="session")
@@ -50,6 +138,7 @@ def pytest_collection_modifyitems(config, items):
         defs = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
         # the suite's own fixtures (pytest's and plugins' have an empty baseid)
         scopes = {name: fd[-1].scope for name, fd in defs.items() if fd and fd[-1].baseid}
+        scopes.pop("cli", None)  # a stateless runner: no reason to keep its tests together
         if "ledger" in scopes:
             item.add_marker(pytest.mark.slow)
             if xdist:

@@ -1,6 +1,4 @@
 import json
-import subprocess
-import sys
 
 import mpmath
 import pytest
@@ -8,14 +6,8 @@ import pytest
 TIMES = {"predicted_seconds", "seconds"}  # issue 16: cost predicted, then measured
 
 
-def run(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args], capture_output=True, text=True, timeout=300
-    )
-
-
-def test_sigma_human():
-    out = run("sigma", "--d", "3", "--lam", "1", "--r", "0", "--digits", "12")
+def test_sigma_human(cli):
+    out = cli.run("sigma", "--d", "3", "--lam", "1", "--r", "0", "--digits", "12")
     assert out.returncode == 0, out.stderr
     # sigma(3, 1, 0) = 5.2336526144368812942... by the angular quadrature of Eq. (root)
     # (mu = sin^2 theta, mpmath.quad + findroot, 45 digits); Sec. V prints 5.23365
@@ -23,8 +15,8 @@ def test_sigma_human():
     assert "bounds: 5 <= sigma <= 6" in out.stdout
 
 
-def test_sigma_json_certified():
-    out = run(
+def test_sigma_json_certified(cli):
+    out = cli.run(
         "sigma", "--d", "2", "--lam", "0", "--r", "0", "--digits", "25", "--certified", "--json"
     )
     assert out.returncode == 0, out.stderr
@@ -57,8 +49,8 @@ def test_sigma_json_certified():
         (["bench", "nothing"], "topic"),
     ],
 )
-def test_bad_input_exit_2_one_line(args, needle):
-    out = run(*args)
+def test_bad_input_exit_2_one_line(cli, args, needle):
+    out = cli.run(*args)
     assert out.returncode == 2
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1, out.stderr
@@ -68,8 +60,8 @@ def test_bad_input_exit_2_one_line(args, needle):
 
 
 @pytest.mark.slow
-def test_verify_json():
-    out = run("verify", "--json")
+def test_verify_json(cli):
+    out = cli.run("verify", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     keys = {
@@ -90,14 +82,14 @@ def test_verify_json():
 
 
 @pytest.mark.slow
-def test_verify_human_table():
-    out = run("verify")
+def test_verify_human_table(cli):
+    out = cli.run("verify")
     assert out.returncode == 0, out.stderr
     assert "disagrees" in out.stdout and "sigma-hs-2d" in out.stdout
 
 
-def test_bench_json_quick_smoke():
-    out = run("bench", "sigma", "--digits", "15,30", "--json")
+def test_bench_json_quick_smoke(cli):
+    out = cli.run("bench", "sigma", "--digits", "15,30", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     assert [row["digits"] for row in data["rows"]] == [15, 30]
@@ -105,8 +97,8 @@ def test_bench_json_quick_smoke():
     assert "machine" in data
 
 
-def test_phi_json_keys():
-    out = run("phi", "--x", "2^-100", "--lam", "1", "--digits", "15", "--json")
+def test_phi_json_keys(cli):
+    out = cli.run("phi", "--x", "2^-100", "--lam", "1", "--digits", "15", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     assert {"x", "lam", "digits", "phi", "one_minus_phi"} <= set(data)
@@ -116,8 +108,8 @@ def test_phi_json_keys():
     assert data["one_minus_phi"].startswith("1.38137477428210")
 
 
-def test_an_json_keys():
-    out = run("an", "--n", "1", "--lam", "1", "--digits", "10", "--json")
+def test_an_json_keys(cli):
+    out = cli.run("an", "--n", "1", "--lam", "1", "--digits", "10", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     # the product of Eq. (an) truncated at k = 400 (30 digits): 3.4627466194550636115;
@@ -134,38 +126,38 @@ def test_an_json_keys():
         (("an", "--n", "x", "--lam", "1"), "n = x"),
     ],
 )
-def test_phi_an_refusals(args, needle):
-    out = run(*args)
+def test_phi_an_refusals(cli, args, needle):
+    out = cli.run(*args)
     assert out.returncode == 2
     assert needle in out.stderr and len(out.stderr.strip().splitlines()) == 1
 
 
 @pytest.mark.slow
-def test_plot_list_and_render(tmp_path):
-    out = run("plot", "--list")
+def test_plot_list_and_render(cli, tmp_path):
+    out = cli.run("plot", "--list")
     assert out.returncode == 0 and "sigma-vs-r" in out.stdout and "phi" in out.stdout
     target = tmp_path / "s.pdf"
-    out = run("plot", "sigma-vs-r", "--out", str(target))
+    out = cli.run("plot", "sigma-vs-r", "--out", str(target))
     assert out.returncode == 0, out.stderr
     assert target.read_bytes().startswith(b"%PDF")
-    out = run("plot", "nope")
+    out = cli.run("plot", "nope")
     assert out.returncode == 2 and "figure = nope" in out.stderr
 
 
 @pytest.mark.slow
-def test_explore_save(tmp_path):
+def test_explore_save(cli, tmp_path):
     target = tmp_path / "e.png"
-    out = run("explore", "--d", "2", "--lam", "0", "--r", "0.3", "--save", str(target))
+    out = cli.run("explore", "--d", "2", "--lam", "0", "--r", "0.3", "--save", str(target))
     assert out.returncode == 0, out.stderr
     assert target.read_bytes().startswith(b"\x89PNG")
-    out = run("explore", "--d", "12", "--save", str(target))
+    out = cli.run("explore", "--d", "12", "--save", str(target))
     assert out.returncode == 2 and "d = 12" in out.stderr
 
 
 @pytest.mark.slow
-def test_bench_report_quick(tmp_path):
+def test_bench_report_quick(cli, tmp_path):
     target = tmp_path / "accuracy-cost.md"
-    out = run("bench", "phi", "--quick", "--report", str(target))
+    out = cli.run("bench", "phi", "--quick", "--report", str(target))
     assert out.returncode == 0, out.stderr
     text = target.read_text()
     assert "precision follows the cancellation" in text

@@ -9,9 +9,6 @@ The interruptions are real SIGINTs: a small wrapper sends the signal to its own 
 """
 
 import json
-import os
-import subprocess
-import sys
 import textwrap
 from pathlib import Path
 
@@ -120,22 +117,14 @@ def strict_loads(text):
     return json.loads(text, parse_constant=refuse)
 
 
-def interrupted_cli(tmp_path, mode, n, scene_text, *extra):
+def interrupted_cli(cli, tmp_path, mode, n, scene_text, *extra):
     scene = tmp_path / "scene.toml"
     scene.write_text(textwrap.dedent(scene_text))
     wrapper = tmp_path / "wrapper.py"
     wrapper.write_text(WRAPPER)
     out_dir = tmp_path / f"out-{mode}-{n}"
     args = ["simulate", str(scene), "--json", "--out", str(out_dir), *extra]
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    return out_dir, subprocess.run(
-        [sys.executable, str(wrapper), mode, str(n), *args],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        env=env,
-        cwd=tmp_path,
-    )
+    return out_dir, cli.python(wrapper, mode, n, *args, cwd=tmp_path)
 
 
 def check_partial(out_dir, proc):
@@ -155,8 +144,8 @@ def bins_scene(name="bins-small", method=""):
 
 
 @pytest.mark.slow
-def test_bins_interrupted_in_the_driven_phase_says_there_is_no_steady_state(tmp_path):
-    out_dir, proc = interrupted_cli(tmp_path, "euler", 50, bins_scene())
+def test_bins_interrupted_in_the_driven_phase_says_there_is_no_steady_state(cli, tmp_path):
+    out_dir, proc = interrupted_cli(cli, tmp_path, "euler", 50, bins_scene())
     res = check_partial(out_dir, proc)
     reason = res["partial_reason"]
     assert "driven phase" in reason and "no steady state" in reason, reason
@@ -167,8 +156,8 @@ def test_bins_interrupted_in_the_driven_phase_says_there_is_no_steady_state(tmp_
 
 
 @pytest.mark.slow
-def test_bins_interrupted_while_cooling_keeps_the_steady_state_and_its_snapshots(tmp_path):
-    out_dir, proc = interrupted_cli(tmp_path, "snapshot", 2, bins_scene())
+def test_bins_interrupted_while_cooling_keeps_the_steady_state_and_its_snapshots(cli, tmp_path):
+    out_dir, proc = interrupted_cli(cli, tmp_path, "snapshot", 2, bins_scene())
     res = check_partial(out_dir, proc)
     reason = res["partial_reason"]
     assert "2 of 6 cooling snapshots" in reason and "no V(t) fit" in reason, reason
@@ -185,16 +174,16 @@ def test_bins_interrupted_while_cooling_keeps_the_steady_state_and_its_snapshots
 
 
 @pytest.mark.slow
-def test_bins_monte_carlo_interrupted_and_its_twin_interrupted(tmp_path):
+def test_bins_monte_carlo_interrupted_and_its_twin_interrupted(cli, tmp_path):
     scene = bins_scene("bins-mc", 'method = "monte-carlo"\neta = 5e-3')
     # 200 checkpoints of 0.01 in the driven phase, then one per snapshot: 2.05, 2.1, (2.15)
-    out_dir, proc = interrupted_cli(tmp_path, "mc", 203, scene)
+    out_dir, proc = interrupted_cli(cli, tmp_path, "mc", 203, scene)
     res = check_partial(out_dir, proc)
     assert "2 of 6 cooling snapshots" in res["partial_reason"], res["partial_reason"]
     assert "no Monte Carlo/deterministic agreement" in res["partial_reason"]
     assert "steady_agreement" not in res and len(res["snapshots"]) == 2
     # SIGINT in the deterministic twin, after the Monte Carlo run has finished
-    out_dir, proc = interrupted_cli(tmp_path, "euler", 10, scene)
+    out_dir, proc = interrupted_cli(cli, tmp_path, "euler", 10, scene)
     res = check_partial(out_dir, proc)
     assert "during the deterministic twin" in res["partial_reason"], res["partial_reason"]
     assert len(res["snapshots"]) == 6 and "cutoff_fit" in res
@@ -203,14 +192,14 @@ def test_bins_monte_carlo_interrupted_and_its_twin_interrupted(tmp_path):
 
 # ------------------------------------------------------------ item 6: scans ----
 @pytest.mark.slow
-def test_scan_interrupted_inside_the_engine_keeps_the_completed_rates(tmp_path):
-    out_dir, proc = interrupted_cli(tmp_path, "scan-engine", 2, SCAN_SCENE)
+def test_scan_interrupted_inside_the_engine_keeps_the_completed_rates(cli, tmp_path):
+    out_dir, proc = interrupted_cli(cli, tmp_path, "scan-engine", 2, SCAN_SCENE)
     one = check_partial(out_dir, proc)
     assert [row["rate"] for row in one["scan"]] == [0.1]
     assert "rate 2 of 3" in one["partial_reason"] and "left out" in one["partial_reason"]
     assert "no exponent fit" in one["partial_reason"] and "collisions" in one["partial_reason"]
     assert "exponent_fit" not in one and "exponent_fit" in one["reasons"]
-    out_dir, proc = interrupted_cli(tmp_path, "scan-engine", 3, SCAN_SCENE)
+    out_dir, proc = interrupted_cli(cli, tmp_path, "scan-engine", 3, SCAN_SCENE)
     two = check_partial(out_dir, proc)
     assert [row["rate"] for row in two["scan"]] == [0.1, 0.03]
     assert "rate 3 of 3" in two["partial_reason"] and "uses those 2 rates" in two["partial_reason"]
@@ -232,44 +221,32 @@ def test_scan_interrupted_inside_the_engine_keeps_the_completed_rates(tmp_path):
 
 
 @pytest.mark.slow
-def test_scan_interrupted_outside_the_engine(tmp_path):
-    out_dir, proc = interrupted_cli(tmp_path, "scan-setup", 2, SCAN_SCENE)
+def test_scan_interrupted_outside_the_engine(cli, tmp_path):
+    out_dir, proc = interrupted_cli(cli, tmp_path, "scan-setup", 2, SCAN_SCENE)
     res = check_partial(out_dir, proc)
     assert [row["rate"] for row in res["scan"]] == [0.1]
     assert "rate 2 of 3" in res["partial_reason"], res["partial_reason"]
 
 
 # ---------------------------------------------- item 8: simulation figure as SVG ----
-def run_cli(*args, cwd=None, env=None):
-    full_env = {**os.environ, "PYTHONPATH": str(ROOT), **(env or {})}
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        env=full_env,
-        cwd=cwd,
-    )
-
-
 @pytest.mark.slow
-def test_simulation_figure_as_svg(tmp_path):
+def test_simulation_figure_as_svg(cli, tmp_path):
     scene = tmp_path / "c.toml"
     scene.write_text(
         '[scene]\nname = "c"\nmodel = "cascade"\nd = 3\nlines = 2000\n'
         "[observe]\ndistribution = true\ntail_exponent = true\n"
     )
     out = tmp_path / "run"
-    proc = run_cli("simulate", str(scene), "--out", str(out))
+    proc = cli.run("simulate", str(scene), "--out", str(out))
     assert proc.returncode == 0, proc.stderr
     assert (out / "distribution.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     target = tmp_path / "figs" / "f.svg"
-    proc = run_cli("plot", "simulation", "--result", str(out / "result.json"), "--out", str(target))
+    proc = cli.run("plot", "simulation", "--result", str(out / "result.json"), "--out", str(target))
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == str(target)
     text = target.read_text()
     assert text.lstrip().startswith("<?xml") and "<svg" in text
-    proc = run_cli("plot", "simulation", "--result", str(out / "result.json"), "--out", "f.gif")
+    proc = cli.run("plot", "simulation", "--result", str(out / "result.json"), "--out", "f.gif")
     assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
     assert "Traceback" not in proc.stderr and ".svg" in proc.stderr
 
@@ -320,20 +297,20 @@ def test_bins_figures_as_svg(tmp_path):
         (("plot", "--out", "/nonexistent/dir/f.png"), "needs a figure name"),
     ],
 )
-def test_plot_simulation_refusals_are_one_line(tmp_path, args, needle):
-    proc = run_cli(*args, cwd=tmp_path)
+def test_plot_simulation_refusals_are_one_line(cli, tmp_path, args, needle):
+    proc = cli.run(*args, cwd=tmp_path)
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr and needle in lines[0], lines
     assert list(tmp_path.iterdir()) == []  # nothing written
 
 
-def test_plot_simulation_of_a_result_without_figure_data_says_why(tmp_path):
+def test_plot_simulation_of_a_result_without_figure_data_says_why(cli, tmp_path):
     # the quick scene measures the exponent only (no distribution): nothing to draw
-    proc = run_cli("simulate", "cascade-3d-hard-spheres-quick", "--out", str(tmp_path / "q"))
+    proc = cli.run("simulate", "cascade-3d-hard-spheres-quick", "--out", str(tmp_path / "q"))
     assert proc.returncode == 0, proc.stderr
     result = tmp_path / "q" / "result.json"
-    proc = run_cli("plot", "simulation", "--result", str(result), "--out", str(tmp_path / "f.svg"))
+    proc = cli.run("plot", "simulation", "--result", str(result), "--out", str(tmp_path / "f.svg"))
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     (line,) = proc.stderr.strip().splitlines()
     assert "without figure data" in line and "observe.distribution" in line, line
@@ -341,14 +318,14 @@ def test_plot_simulation_of_a_result_without_figure_data_says_why(tmp_path):
 
 
 # -------------------------------------------- item 12: plot sigma-vs-r --d --lam ----
-def test_plot_sigma_vs_r_takes_d_and_lam_lists(tmp_path):
+def test_plot_sigma_vs_r_takes_d_and_lam_lists(cli, tmp_path):
     # text as <text> elements (not paths), so the legend can be read from the SVG
     rc = tmp_path / "mpl"
     rc.mkdir()
     (rc / "matplotlibrc").write_text("svg.fonttype: none\n")
     target = tmp_path / "s.svg"
     args = ("plot", "sigma-vs-r", "--d", "2,1.5", "--lam", "0.5", "--out", str(target))
-    proc = run_cli(*args, env={"MPLCONFIGDIR": str(rc)})
+    proc = cli.run(*args, env={"MPLCONFIGDIR": str(rc)})
     assert proc.returncode == 0, proc.stderr
     text = target.read_text()
     # one curve per (d, lam): d = 2 and d = 3/2, each with lam = 1/2; not the defaults
@@ -364,8 +341,8 @@ def test_plot_sigma_vs_r_takes_d_and_lam_lists(tmp_path):
         (("plot", "phi", "--d", "2"), "apply to sigma-vs-r"),
     ],
 )
-def test_plot_sigma_vs_r_refusals_are_one_line(tmp_path, args, needle):
-    proc = run_cli(*args, cwd=tmp_path)
+def test_plot_sigma_vs_r_refusals_are_one_line(cli, tmp_path, args, needle):
+    proc = cli.run(*args, cwd=tmp_path)
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr and needle in lines[0], lines
@@ -373,22 +350,22 @@ def test_plot_sigma_vs_r_refusals_are_one_line(tmp_path, args, needle):
 
 
 # ------------------------------------- simulate: --figure, the printed reason ----
-def test_simulate_figure_option_names_the_file_and_its_type(tmp_path):
+def test_simulate_figure_option_names_the_file_and_its_type(cli, tmp_path):
     scene = tmp_path / "c.toml"
     scene.write_text(
         '[scene]\nname = "c"\nmodel = "cascade"\nd = 3\nlines = 2000\n'
         "[observe]\ndistribution = true\ntail_exponent = true\n"
     )
     out = tmp_path / "out"
-    proc = run_cli("simulate", str(scene), "--out", str(out), "--figure", "tail.svg")
+    proc = cli.run("simulate", str(scene), "--out", str(out), "--figure", "tail.svg")
     assert proc.returncode == 0, proc.stderr
     assert (out / "tail.svg").read_text().lstrip().startswith("<?xml")
     assert not (out / "distribution.png").exists()
 
 
-def test_simulate_bad_figure_name_is_refused_before_the_run(tmp_path):
+def test_simulate_bad_figure_name_is_refused_before_the_run(cli, tmp_path):
     out = tmp_path / "never"
-    proc = run_cli(
+    proc = cli.run(
         "simulate", "cascade-3d-hard-spheres-quick", "--out", str(out), "--figure", "f.gif"
     )
     assert proc.returncode == 2
@@ -396,9 +373,9 @@ def test_simulate_bad_figure_name_is_refused_before_the_run(tmp_path):
     assert not out.exists()  # nothing ran, nothing written
 
 
-def test_interrupted_bins_run_prints_the_engine_reason_not_a_generic_one(tmp_path):
+def test_interrupted_bins_run_prints_the_engine_reason_not_a_generic_one(cli, tmp_path):
     # The engine's partial_reason (what the partial result holds) must reach stdout unchanged.
-    out_dir, proc = interrupted_cli(tmp_path, "euler", 50, bins_scene())
+    out_dir, proc = interrupted_cli(cli, tmp_path, "euler", 50, bins_scene())
     saved = check_partial(out_dir, proc)
     printed = strict_loads(proc.stdout)
     assert printed["partial_reason"] == saved["partial_reason"]

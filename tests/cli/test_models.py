@@ -6,8 +6,6 @@ from the paper's own numbers (Sec. V: 3.19520 and 4.28807 for d = 2).
 """
 
 import json
-import subprocess
-import sys
 
 import mpmath
 import pytest
@@ -15,41 +13,35 @@ import pytest
 from tests.collision.quadrature import gauss_legendre_nodes, root_by_quadrature
 
 
-def run(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args], capture_output=True, text=True, timeout=300
-    )
-
-
-def json_sigma(*args):
-    out = run("sigma", *args, "--json")
+def json_sigma(cli, *args):
+    out = cli.run("sigma", *args, "--json")
     assert out.returncode == 0, out.stderr
     return json.loads(out.stdout)
 
 
 # -- the paper's case prints exactly what it printed before issue 14 -------------------------
-def test_paper_case_output_unchanged():
-    out = run("sigma", "--d", "2", "--lam", "1", "--r", "0.5", "--digits", "20")
+def test_paper_case_output_unchanged(cli):
+    out = cli.run("sigma", "--d", "2", "--lam", "1", "--r", "0.5", "--digits", "20")
     assert out.returncode == 0, out.stderr
     # the output of this command before the models were wired (saved and compared by hand);
     # 4.31121338832395... agrees with root_by_quadrature(2, 1, [(0.5, 1)]) below
     assert out.stdout == (
         "sigma(d=2, lam=1, r=0.5) = 4.3112133883239519489\nbounds: 4 <= sigma <= 5\n"
     )
-    data = json_sigma("--d", "2", "--lam", "1", "--r", "0.5", "--digits", "20")
+    data = json_sigma(cli, "--d", "2", "--lam", "1", "--r", "0.5", "--digits", "20")
     assert set(data) == {"d", "lam", "r", "digits", "sigma", "predicted_seconds", "seconds"}
     assert data["predicted_seconds"] > 0 and data["seconds"] > 0  # no "model" key added
 
 
-def test_paper_value_matches_independent_quadrature():
-    data = json_sigma("--d", "2", "--lam", "1", "--r", "0.5", "--digits", "15")
+def test_paper_value_matches_independent_quadrature(cli):
+    data = json_sigma(cli, "--d", "2", "--lam", "1", "--r", "0.5", "--digits", "15")
     ref = root_by_quadrature(2, 1, [("0.5", 1)], guess="4.3")
     assert abs(mpmath.mpf(data["sigma"]) - ref) < mpmath.mpf("1e-13")
 
 
 # -- random restitution ---------------------------------------------------------------------
-def test_uniform_restitution_matches_quadrature_over_r():
-    data = json_sigma("--d", "3", "--lam", "1", "--r", "uniform:0:0.5", "--digits", "15")
+def test_uniform_restitution_matches_quadrature_over_r(cli):
+    data = json_sigma(cli, "--d", "3", "--lam", "1", "--r", "uniform:0:0.5", "--digits", "15")
     assert data["model"] == {
         "model": "random-restitution",
         "d": "3",
@@ -66,29 +58,29 @@ def test_uniform_restitution_matches_quadrature_over_r():
     assert abs(mpmath.mpf(data["sigma"]) - mean) > mpmath.mpf("1e-4")
 
 
-def test_uniform_law_of_zero_width_is_the_paper():
-    point = json_sigma("--d", "2", "--lam", "0", "--r", "0", "--digits", "20")
-    law = json_sigma("--d", "2", "--lam", "0", "--r", "uniform:0:0", "--digits", "20")
+def test_uniform_law_of_zero_width_is_the_paper(cli):
+    point = json_sigma(cli, "--d", "2", "--lam", "0", "--r", "0", "--digits", "20")
+    law = json_sigma(cli, "--d", "2", "--lam", "0", "--r", "uniform:0:0", "--digits", "20")
     assert law["sigma"] == point["sigma"]  # lo = hi: Eq. (main) to every digit
     assert point["sigma"].startswith("3.19520")  # Sec. V: sigma = 3.19520 (d = 2, Maxwell)
 
 
-def test_certified_uniform_law_and_refused_viscoelastic_law():
+def test_certified_uniform_law_and_refused_viscoelastic_law(cli):
     data = json_sigma(
-        "--d", "3", "--lam", "1", "--r", "uniform:0:0.5", "--digits", "15", "--certified"
+        cli, "--d", "3", "--lam", "1", "--r", "uniform:0:0.5", "--digits", "15", "--certified"
     )
     with mpmath.workdps(30):
         assert mpmath.mpf(data["lower"]) <= mpmath.mpf(data["sigma"]) + mpmath.mpf("1e-14")
         assert mpmath.mpf(data["sigma"]) - mpmath.mpf("1e-14") <= mpmath.mpf(data["upper"])
     # beta:2:3 is certified since issue 14 (tests/collision/test_certified_laws.py)
-    out = run("sigma", "--d", "2", "--lam", "1", "--r", "viscoelastic:0.9:0", "--certified")
+    out = cli.run("sigma", "--d", "2", "--lam", "1", "--r", "viscoelastic:0.9:0", "--certified")
     assert out.returncode == 2 and out.stdout == ""
     assert len(out.stderr.strip().splitlines()) == 1
     assert "certified models:" in out.stderr and "Traceback" not in out.stderr
 
 
-def test_beta_law_uncertified_value():
-    data = json_sigma("--d", "3", "--lam", "1", "--r", "beta:1:1", "--digits", "15")
+def test_beta_law_uncertified_value(cli):
+    data = json_sigma(cli, "--d", "3", "--lam", "1", "--r", "beta:1:1", "--digits", "15")
     # Beta(1, 1) is the uniform law on [0, 1): the quadrature over r with Gauss-Legendre on
     # [0, 1] (the integrand is smooth in r at r -> 1 for s > 0)
     ref = root_by_quadrature(3, 1, gauss_legendre_nodes(0, 1), guess="5.3", dps=20)
@@ -96,9 +88,9 @@ def test_beta_law_uncertified_value():
 
 
 # -- angle laws and soft potentials ---------------------------------------------------------
-def test_power_angle_law_matches_quadrature():
+def test_power_angle_law_matches_quadrature(cli):
     data = json_sigma(
-        "--d", "3", "--lam", "1", "--r", "0.5", "--angle", "power:2", "--digits", "15"
+        cli, "--d", "3", "--lam", "1", "--r", "0.5", "--angle", "power:2", "--digits", "15"
     )
     assert data["model"]["angle_law"] == {"law": "power", "k": "2"}
     ref = root_by_quadrature(3, 1, [("0.5", 1)], k=2, guess="5.3")
@@ -107,17 +99,18 @@ def test_power_angle_law_matches_quadrature():
     assert abs(ref - paper) > mpmath.mpf("1e-3")  # the weight matters
 
 
-def test_soft_potential_negative_lam_matches_quadrature():
-    data = json_sigma("--d", "3", "--lam=-0.5", "--r", "0.5", "--digits", "15", "--certified")
+def test_soft_potential_negative_lam_matches_quadrature(cli):
+    data = json_sigma(cli, "--d", "3", "--lam=-0.5", "--r", "0.5", "--digits", "15", "--certified")
     assert data["model"]["model"] == "soft" and data["model"]["lam"] == "-1/2"
     ref = root_by_quadrature(3, "-0.5", [("0.5", 1)], guess="4.0")
     assert abs(mpmath.mpf(data["sigma"]) - ref) < mpmath.mpf("1e-13")
 
 
 # -- species mixtures -----------------------------------------------------------------------
-def test_equal_masses_give_eq_main_to_every_digit():
-    paper = json_sigma("--d", "2", "--lam", "1", "--r", "0", "--digits", "20")
+def test_equal_masses_give_eq_main_to_every_digit(cli):
+    paper = json_sigma(cli, "--d", "2", "--lam", "1", "--r", "0", "--digits", "20")
     mix = json_sigma(
+        cli,
         "--d", "2", "--lam", "1", "--r", "0", "--digits", "20",
         "--masses", "3,3", "--fractions", "0.3,0.7",
     )  # fmt: skip
@@ -128,22 +121,22 @@ def test_equal_masses_give_eq_main_to_every_digit():
     assert mix["model"]["fractions"] == ["3/10", "7/10"]
 
 
-def test_mixture_permutation_and_mass_ratio():
+def test_mixture_permutation_and_mass_ratio(cli):
     a = json_sigma(
-        "--d", "3", "--lam", "1", "--r", "0.5", "--masses", "1,10", "--fractions", "0.3,0.7"
+        cli, "--d", "3", "--lam", "1", "--r", "0.5", "--masses", "1,10", "--fractions", "0.3,0.7"
     )
     b = json_sigma(
-        "--d", "3", "--lam", "1", "--r", "0.5", "--masses", "10,1", "--fractions", "0.7,0.3"
+        cli, "--d", "3", "--lam", "1", "--r", "0.5", "--masses", "10,1", "--fractions", "0.7,0.3"
     )
     assert a["sigma"] == b["sigma"]  # relabelling the species changes nothing
-    paper = json_sigma("--d", "3", "--lam", "1", "--r", "0.5")
+    paper = json_sigma(cli, "--d", "3", "--lam", "1", "--r", "0.5")
     assert a["sigma"] != paper["sigma"]  # unequal masses: not Eq. (main)
     # the proved bounds d + 1 + lam <= sigma <= d + 2 + lam (docs/models.md)
     assert 5 <= float(a["sigma"]) <= 6
 
 
-def test_mixture_certified_human_output():
-    out = run(
+def test_mixture_certified_human_output(cli):
+    out = cli.run(
         "sigma", "--d", "2", "--lam", "1", "--r", "0.5", "--digits", "20",
         "--masses", "1,10", "--fractions", "0.5,0.5", "--radii", "1,2", "--certified",
     )  # fmt: skip
@@ -177,22 +170,22 @@ BASE = ["--d", "2", "--lam", "1"]
         ([*BASE, "--r", "uniform:0:0.5", "--masses", "1,2", "--fractions", "0.5,0.5"], "one model"),
     ],
 )
-def test_bad_model_input_exits_2_one_line(args, needle, tmp_path):
-    out = run("sigma", *args)
+def test_bad_model_input_exits_2_one_line(cli, args, needle, tmp_path):
+    out = cli.run("sigma", *args)
     assert out.returncode == 2, out.stdout
     assert out.stdout == ""
     assert len(out.stderr.strip().splitlines()) == 1 and needle in out.stderr
     assert "Traceback" not in out.stderr
     target = tmp_path / "t.csv"
-    out = run("table", *args, "--format", "csv", "--out", str(target))
+    out = cli.run("table", *args, "--format", "csv", "--out", str(target))
     assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1
     assert not target.exists()  # nothing written
 
 
 # -- table ----------------------------------------------------------------------------------
-def test_table_with_model_options(tmp_path):
+def test_table_with_model_options(cli, tmp_path):
     target = tmp_path / "mix.csv"
-    out = run(
+    out = cli.run(
         "table", "--d", "2", "--lam", "0", "--r", "0.5", "--masses", "1,1",
         "--fractions", "0.5,0.5", "--format", "csv", "--certified", "--digits", "12",
         "--out", str(target),
@@ -210,29 +203,31 @@ def test_table_with_model_options(tmp_path):
     assert abs(mpmath.mpf(cells[3]) - ref) < mpmath.mpf("1e-10")
 
 
-def test_table_binary_mixtures_reproduces_committed_file(tmp_path):
+def test_table_binary_mixtures_reproduces_committed_file(cli, tmp_path):
     from pathlib import Path
 
     target = tmp_path / "bm.csv"
-    out = run("table", "--binary-mixtures", "--format", "csv", "--out", str(target))
+    out = cli.run("table", "--binary-mixtures", "--format", "csv", "--out", str(target))
     assert out.returncode == 0, out.stderr
     committed = Path(__file__).resolve().parents[2] / "tables" / "sigma-binary-mixtures.csv"
     assert target.read_text() == committed.read_text()
-    refused = run("table", "--binary-mixtures", "--d", "2")
+    refused = cli.run("table", "--binary-mixtures", "--d", "2")
     assert refused.returncode == 2 and "fixed grid" in refused.stderr
 
 
-def test_table_without_axes_names_them():
-    out = run("table", "--lam", "1", "--r", "0")
+def test_table_without_axes_names_them(cli):
+    out = cli.run("table", "--lam", "1", "--r", "0")
     assert out.returncode == 2 and "required: --d" in out.stderr
 
 
-def test_uniform_law_up_to_one_as_the_issue_writes_it():
+def test_uniform_law_up_to_one_as_the_issue_writes_it(cli):
     # `--r uniform:0:1` (issue 14's own example): r = 1 has probability zero.  Reference:
     # Eq. (main) (times q^s) averaged over r in [0, 1] by mpmath.quad, root by findroot at
     # 25 digits: 4.347740816444934388166461
-    out = run("sigma", "--d", "2", "--lam", "1", "--r", "uniform:0:1", "--digits", "20", "--json")
+    out = cli.run(
+        "sigma", "--d", "2", "--lam", "1", "--r", "uniform:0:1", "--digits", "20", "--json"
+    )
     assert out.returncode == 0, out.stderr
     assert json.loads(out.stdout)["sigma"] == "4.3477408164449343882"
-    point = run("sigma", "--d", "2", "--lam", "1", "--r", "uniform:1:1")
+    point = cli.run("sigma", "--d", "2", "--lam", "1", "--r", "uniform:1:1")
     assert point.returncode == 2 and len(point.stderr.strip().splitlines()) == 1

@@ -2,13 +2,11 @@
 
 import argparse
 import ast
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
-from cascade_theory.cli import app as cli
+from cascade_theory.cli import app
 from cascade_theory.cost import bench
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -17,13 +15,13 @@ OWNED = ["cli", "bench", "plots", "explore", "tables", "sweep", "apidoc", "atomi
 
 
 def subcommands() -> dict[str, argparse.ArgumentParser]:
-    parser = cli._build_parser()
+    parser = app._build_parser()
     (action,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
     return dict(action.choices)
 
 
 def test_commands_defined_once():
-    names = [c.name for c in cli.COMMANDS]
+    names = [c.name for c in app.COMMANDS]
     assert len(names) == len(set(names))
     assert list(subcommands()) == names  # the parser is built from the table, nothing else
     source = (PACKAGE / "cli.py").read_text()
@@ -40,17 +38,12 @@ def test_every_command_has_help_and_a_handler():
 
 
 def test_module_docstring_lists_every_command():
-    for command in cli.COMMANDS:
-        assert f"``{command.name}``" in cli.__doc__, command.name
+    for command in app.COMMANDS:
+        assert f"``{command.name}``" in app.__doc__, command.name
 
 
-def test_bench_help_lists_every_topic():
-    out = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", "bench", "--help"],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
+def test_bench_help_lists_every_topic(cli):
+    out = cli.run("bench", "--help")
     assert out.returncode == 0
     for topic in ("sigma", "phi", "sweep", "sim"):
         assert topic in out.stdout.split("topics:")[1].split("\n")[0]

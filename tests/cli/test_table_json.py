@@ -5,10 +5,6 @@ independently of the sweep that computed the table, and against the paper's valu
 """
 
 import json
-import os
-import subprocess
-import sys
-import time
 from decimal import Decimal
 from fractions import Fraction
 from pathlib import Path
@@ -20,19 +16,6 @@ from cascade_theory.core.params import Params
 from cascade_theory.driven.exponent import sigma
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def run(*args, timeout=300):
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    start = time.perf_counter()
-    out = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", "table", *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=env,
-    )
-    return out, time.perf_counter() - start
 
 
 def strict(text: str) -> dict:
@@ -51,8 +34,8 @@ def assert_one_line_error(out, *needles):
         assert needle in lines[0], lines[0]
 
 
-def test_rows_carry_exact_parameters_and_sigma_at_the_requested_digits():
-    out, _ = run("--d", "2,3", "--lam", "0,1", "--r", "0,0.3", "--digits", "20", "--json",
+def test_rows_carry_exact_parameters_and_sigma_at_the_requested_digits(cli):
+    out = cli.run("table", "--d", "2,3", "--lam", "0,1", "--r", "0,0.3", "--digits", "20", "--json",
                  "--workers", "1")  # fmt: skip
     assert out.returncode == 0, out.stderr
     data = strict(out.stdout)
@@ -75,17 +58,17 @@ def test_rows_carry_exact_parameters_and_sigma_at_the_requested_digits():
     assert by["3", "1", "0"].startswith("5.2336526144")
 
 
-def test_cost_keys_are_the_prediction_and_the_measured_time():
-    out, wall = run("--d", "3", "--lam", "1", "--r", "0", "--digits", "30", "--json",
+def test_cost_keys_are_the_prediction_and_the_measured_time(cli):
+    out = cli.run("table", "--d", "3", "--lam", "1", "--r", "0", "--digits", "30", "--json",
                     "--workers", "1")  # fmt: skip
     assert out.returncode == 0, out.stderr
     data = strict(out.stdout)
     assert isinstance(data["predicted_seconds"], float) and data["predicted_seconds"] > 0
-    assert isinstance(data["seconds"], float) and 0 < data["seconds"] < wall
+    assert isinstance(data["seconds"], float) and 0 < data["seconds"] < out.seconds
 
 
-def test_certified_rows_carry_the_enclosure():
-    out, _ = run("--d", "2,3", "--lam", "1", "--r", "0", "--digits", "15", "--certified",
+def test_certified_rows_carry_the_enclosure(cli):
+    out = cli.run("table", "--d", "2,3", "--lam", "1", "--r", "0", "--digits", "15", "--certified",
                  "--json", "--workers", "1")  # fmt: skip
     assert out.returncode == 0, out.stderr
     data = strict(out.stdout)
@@ -102,9 +85,9 @@ def test_certified_rows_carry_the_enclosure():
         assert row["sigma"] == mpmath.nstr(sigma(P, None, None, digits=15), 15, strip_zeros=False)
 
 
-def test_out_writes_the_json_file(tmp_path):
+def test_out_writes_the_json_file(cli, tmp_path):
     target = tmp_path / "new" / "t.json"
-    out, _ = run("--d", "2", "--lam", "1", "--r", "0", "--digits", "12", "--json",
+    out = cli.run("table", "--d", "2", "--lam", "1", "--r", "0", "--digits", "12", "--json",
                  "--out", str(target), "--workers", "1")  # fmt: skip
     assert out.returncode == 0, out.stderr
     assert out.stdout == ""
@@ -126,17 +109,17 @@ def test_out_writes_the_json_file(tmp_path):
          "--masses needs --fractions"),  # --json of a model table works since issue 25
     ],
 )  # fmt: skip
-def test_bad_input_exits_2_with_one_line(args, needle):
-    out, _ = run(*args, "--json")
+def test_bad_input_exits_2_with_one_line(cli, args, needle):
+    out = cli.run("table", *args, "--json")
     assert_one_line_error(out, needle)
 
 
-def test_max_seconds_refusal_comes_before_any_work(tmp_path):
+def test_max_seconds_refusal_comes_before_any_work(cli, tmp_path):
     target = tmp_path / "new" / "t.json"
-    out, seconds = run(
-        "--d", "2:5:1", "--lam", "0,0.5,1", "--r", "0:0.9:0.3", "--digits", "3000", "--json",
-        "--out", str(target), "--max-seconds", "0.5",
+    out = cli.run(
+        "table", "--d", "2:5:1", "--lam", "0,0.5,1", "--r", "0:0.9:0.3", "--digits", "3000",
+        "--json", "--out", str(target), "--max-seconds", "0.5",
     )  # fmt: skip
     assert_one_line_error(out, "predicted to take", "--max-seconds", "48 points")
     assert not (tmp_path / "new").exists()
-    assert seconds < 30  # predicted minutes of work; interpreter start-up is most of this
+    assert out.seconds < 30  # predicted minutes of work; interpreter start-up is most of this

@@ -6,7 +6,6 @@ import re
 import signal
 import stat
 import subprocess
-import sys
 import time
 from fractions import Fraction
 from pathlib import Path
@@ -17,19 +16,6 @@ from cascade_theory.core.atomic import strict_json, write_atomic
 from cascade_theory.driven.sweep import parse_exact
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def run(*args, env=None, cwd=None, timeout=300):
-    full_env = {**os.environ, **(env or {})}
-    full_env["PYTHONPATH"] = str(ROOT)  # the code under test, from any cwd
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=full_env,
-        cwd=cwd,
-    )
 
 
 def one_error_line(out, needle):
@@ -57,9 +43,11 @@ def test_parse_exact_sums():
         parse_exact("1-x", "r")
 
 
-def test_cli_r_as_a_sum_is_exact():
-    a = run("sigma", "--d", "3", "--lam", "1", "--r", "1-1e-20", "--digits", "25", "--json")
-    b = run("sigma", "--d", "3", "--lam", "1", "--r", "0." + "9" * 20, "--digits", "25", "--json")
+def test_cli_r_as_a_sum_is_exact(cli):
+    a = cli.run("sigma", "--d", "3", "--lam", "1", "--r", "1-1e-20", "--digits", "25", "--json")
+    b = cli.run(
+        "sigma", "--d", "3", "--lam", "1", "--r", "0." + "9" * 20, "--digits", "25", "--json"
+    )
     assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
     sa, sb = strict_loads(a.stdout)["sigma"], strict_loads(b.stdout)["sigma"]
     assert sa == sb
@@ -68,12 +56,12 @@ def test_cli_r_as_a_sum_is_exact():
     assert sa == "5.999999999999999999980000"
 
 
-def test_cli_r_sum_refused_with_one_line():
-    one_error_line(run("sigma", "--d", "3", "--lam", "1", "--r", "1-1e"), "r = 1-1e")
+def test_cli_r_sum_refused_with_one_line(cli):
+    one_error_line(cli.run("sigma", "--d", "3", "--lam", "1", "--r", "1-1e"), "r = 1-1e")
 
 
-def test_sigma_list_one_row_each():
-    out = run("sigma", "--d", "3", "--lam", "1", "--r", "0,0.5,0.9", "--digits", "12")
+def test_sigma_list_one_row_each(cli):
+    out = cli.run("sigma", "--d", "3", "--lam", "1", "--r", "0,0.5,0.9", "--digits", "12")
     assert out.returncode == 0, out.stderr
     rows = out.stdout.strip().splitlines()
     # angular quadrature of Eq. (root) (mu = sin^2 theta, mpmath.quad + findroot, 45 digits):
@@ -85,14 +73,14 @@ def test_sigma_list_one_row_each():
     ]
 
 
-def test_an_and_phi_lists_json_lines():
-    out = run("an", "--n", "1,2", "--lam", "1", "--digits", "10", "--json")
+def test_an_and_phi_lists_json_lines(cli):
+    out = cli.run("an", "--n", "1,2", "--lam", "1", "--digits", "10", "--json")
     assert out.returncode == 0, out.stderr
     rows = [strict_loads(line) for line in out.stdout.splitlines()]
     # a_1 from the product of Eq. (an) truncated at k = 400 (30 digits): 3.4627466194550636...;
     # a_2 = -a_1 exactly (Eq. (an): the k = 1 factor of a_2 is 1/(1 - 2))
     assert [(r["n"], r["a_n"]) for r in rows] == [(1, "3.462746619"), (2, "-3.462746619")]
-    out = run("phi", "--x", "1,2^-10", "--lam", "1", "--digits", "10")
+    out = cli.run("phi", "--x", "1,2^-10", "--lam", "1", "--digits", "10")
     assert out.returncode == 0, out.stderr
     assert [line.split(" = ")[0] for line in out.stdout.splitlines()] == [
         "phi(x=1, lam=1)",
@@ -100,8 +88,8 @@ def test_an_and_phi_lists_json_lines():
     ]
 
 
-def test_help_names_hard_spheres_and_maxwell_molecules():
-    out = run("sigma", "--help")
+def test_help_names_hard_spheres_and_maxwell_molecules(cli):
+    out = cli.run("sigma", "--help")
     assert out.returncode == 0
     text = " ".join(out.stdout.split())
     assert "lam = 1 hard spheres" in text and "lam = 0 Maxwell molecules" in text
@@ -109,8 +97,10 @@ def test_help_names_hard_spheres_and_maxwell_molecules():
 
 @pytest.mark.slow
 # --------------------------------------- item 4: markup, width, --status ----
-def test_verify_escapes_markup_and_filters_by_status(ledger):
-    out = run("verify", "--status", "disagrees", "--status", "qualified", env={"COLUMNS": "4000"})
+def test_verify_escapes_markup_and_filters_by_status(cli, ledger):
+    out = cli.run(
+        "verify", "--status", "disagrees", "--status", "qualified", env={"COLUMNS": "4000"}
+    )
     assert out.returncode == 0, out.stderr
     shown = [c for c in ledger if c.status in ("disagrees", "qualified")]
     hidden = [c for c in ledger if c.status not in ("disagrees", "qualified")]
@@ -124,8 +114,8 @@ def test_verify_escapes_markup_and_filters_by_status(ledger):
 
 
 @pytest.mark.slow
-def test_prove_follows_the_terminal_width():
-    out = run("prove", env={"COLUMNS": "90"})
+def test_prove_follows_the_terminal_width(cli):
+    out = cli.run("prove", env={"COLUMNS": "90"})
     assert out.returncode == 0, out.stderr
     assert max(len(line) for line in out.stdout.splitlines()) <= 90
 
@@ -141,14 +131,14 @@ def test_atomic_writer_follows_the_umask(tmp_path, mask):
     assert stat.S_IMODE(os.stat(path).st_mode) == 0o666 & ~mask  # what open() would give
 
 
-def test_cli_table_out_follows_the_umask(tmp_path):
+def test_cli_table_out_follows_the_umask(cli, tmp_path):
     target = tmp_path / "t.csv"
     script = (
-        "import os, sys; os.umask(0o022); from cascade_theory.cli.app import main; "
+        "import os, sys; os.umask(0o022); from cascade_theory.cli import main; "
         f"sys.exit(main(['table', '--d', '2', '--lam', '1', '--r', '0', '--digits', '6', "
         f"'--format', 'csv', '--workers', '1', '--out', {str(target)!r}]))"
     )
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT)
+    out = cli.python("-c", script)
     assert out.returncode == 0, out.stderr
     assert stat.S_IMODE(os.stat(target).st_mode) == 0o644
 
@@ -161,7 +151,7 @@ def test_strict_json_has_no_nan():
     assert set(data["null_reasons"]) == {"v0", "V", "rows[1]"}
 
 
-def test_cli_simulate_json_is_strict_when_values_are_missing():
+def test_cli_simulate_json_is_strict_when_values_are_missing(cli):
     # an interrupted gas run has no median speed yet: v0 = NaN (sim/run.py); the CLI must
     # still print valid JSON that says why the value is missing
     script = (
@@ -174,7 +164,7 @@ def test_cli_simulate_json_is_strict_when_values_are_missing():
         "run.simulate = fake\n"
         "sys.exit(main(['simulate', 'cascade-3d-hard-spheres-quick', '--json']))\n"
     )
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT)
+    out = cli.python("-c", script)
     assert out.returncode == 130, out.stderr
     data = strict_loads(out.stdout)
     assert data["v0"] is None and "v0" in data["null_reasons"]
@@ -187,16 +177,10 @@ def _children(pid):
 
 
 @pytest.mark.slow
-def test_table_interrupt_terminates_the_pool_at_once(tmp_path):
+def test_table_interrupt_terminates_the_pool_at_once(cli, tmp_path):
     args = ["table", "--d", "2:7:1", "--lam", "0,0.5,1", "--r", "0:0.9:0.1", "--digits", "1000"]
     args += ["--certified", "--workers", "2", "--format", "csv", "--out", str(tmp_path / "t.csv")]
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "cascade_theory", *args],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=ROOT,
-    )
+    proc = cli.popen(*args)
     start, workers = time.monotonic(), []
     while len(workers) < 2 and time.monotonic() - start < 120:
         time.sleep(0.3)
@@ -218,17 +202,8 @@ def test_table_interrupt_terminates_the_pool_at_once(tmp_path):
 
 
 # -------------------------------------------------- item 7: explore headless ----
-def test_explore_without_display_says_so():
-    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    env.pop("MPLBACKEND", None)
-    env["PYTHONPATH"] = str(ROOT)
-    out = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", "explore"],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=120,
-    )
+def test_explore_without_display_says_so(cli):
+    out = cli.run("explore", env={"DISPLAY": None, "WAYLAND_DISPLAY": None, "MPLBACKEND": None})
     one_error_line(out, "no display")
     assert "--save" in out.stderr and out.stdout == ""
 
@@ -244,39 +219,39 @@ def test_explore_without_display_says_so():
         ("bench", "sigma", "--digits", "15", "--report", "/proc/nope/r.md"),
     ],
 )
-def test_unwritable_out_is_one_line_exit_2(args):
+def test_unwritable_out_is_one_line_exit_2(cli, args):
     start = time.monotonic()
-    out = run(*args)
+    out = cli.run(*args)
     one_error_line(out, "cannot write")
     assert out.stdout == ""
     assert time.monotonic() - start < 30  # refused before the work
 
 
 @pytest.mark.slow
-def test_out_creates_folders_and_writes_svg(tmp_path):
+def test_out_creates_folders_and_writes_svg(cli, tmp_path):
     target = tmp_path / "new" / "dir" / "ms.svg"
-    out = run("plot", "ms-sign-map", "--out", str(target))
+    out = cli.run("plot", "ms-sign-map", "--out", str(target))
     assert out.returncode == 0, out.stderr
     assert target.read_text().lstrip().startswith("<?xml") and "<svg" in target.read_text()
     target = tmp_path / "e" / "explorer.svg"
-    out = run("explore", "--d", "2", "--lam", "0", "--r", "0.3", "--save", str(target))
+    out = cli.run("explore", "--d", "2", "--lam", "0", "--r", "0.3", "--save", str(target))
     assert out.returncode == 0, out.stderr
     assert "<svg" in target.read_text()
 
 
 # ---------------------------------------------------------- item 13: tables ----
-def test_tables_outside_the_repository(tmp_path):
+def test_tables_outside_the_repository(cli, tmp_path):
     start = time.monotonic()
-    out = run("tables", cwd=tmp_path)
+    out = cli.run("tables", cwd=tmp_path)
     one_error_line(out, "no tables/ folder")
     assert time.monotonic() - start < 30  # said before computing any table
 
 
-def test_scenes_lists_description_and_typical_time():
+def test_scenes_lists_description_and_typical_time(cli):
     # issue 19 item 9: each built-in scene with its one-line description and run time
     from cascade_theory.sim.scene import builtin_scenes, load_scene
 
-    out = run("scenes")
+    out = cli.run("scenes")
     assert out.returncode == 0, out.stderr
     for name in builtin_scenes():
         s = load_scene(name)
@@ -285,7 +260,7 @@ def test_scenes_lists_description_and_typical_time():
 
 
 @pytest.mark.slow
-def test_phi_in_two_dimensions_and_its_limits():
+def test_phi_in_two_dimensions_and_its_limits(cli):
     # issue 15: `phi --d 2 --lam 1 --r 0 --x 0.5`; the wiring is checked against the Python
     # function (whose accuracy tests/cooling/test_cutoff_d.py checks by its residual), 1D output is
     # the exact series' unchanged, and more digits than the solver carries are refused.
@@ -294,26 +269,26 @@ def test_phi_in_two_dimensions_and_its_limits():
     from cascade_theory.cooling.cutoff import phi
     from cascade_theory.cooling.cutoff_d import phi_d
 
-    out = run("phi", "--d", "2", "--lam", "1", "--r", "0", "--x", "0.5", "--json")
+    out = cli.run("phi", "--d", "2", "--lam", "1", "--r", "0", "--x", "0.5", "--json")
     assert out.returncode == 0, out.stderr
     row = json.loads(out.stdout)
     assert row["phi"] == mpmath.nstr(phi_d("0.5", 1, 2, 0, digits=10), 10, strip_zeros=False)
     assert row["method"] == "cutoff_d" and row["d"] == "2"
-    one_d = run("phi", "--lam", "1", "--x", "0.5", "--json")
+    one_d = cli.run("phi", "--lam", "1", "--x", "0.5", "--json")
     assert json.loads(one_d.stdout)["phi"] == mpmath.nstr(
         phi("0.5", 1, digits=30), 30, strip_zeros=False
     )
-    refused = run("phi", "--d", "2", "--lam", "1", "--x", "0.5", "--digits", "20")
+    refused = cli.run("phi", "--d", "2", "--lam", "1", "--x", "0.5", "--digits", "20")
     assert refused.returncode == 2 and "digits" in refused.stderr
     assert len(refused.stderr.strip().splitlines()) == 1
 
 
-def test_sigma_at_huge_d_answers_or_refuses_in_one_line():
+def test_sigma_at_huge_d_answers_or_refuses_in_one_line(cli):
     # issue 16 item 5: d = 1e400 used to end in an OverflowError traceback; sigma sits in
     # d + 1 + lam <= sigma <= d + 2 + lam, so its 15 digits are those of d itself
-    out = run("sigma", "--d", "1e400", "--lam", "1", "--r", "0", "--digits", "15")
+    out = cli.run("sigma", "--d", "1e400", "--lam", "1", "--r", "0", "--digits", "15")
     assert out.returncode == 0, out.stderr
     assert "= 1.00000000000000e+400" in out.stdout
-    refused = run("sigma", "--d", "1e5000", "--lam", "1", "--r", "0")
+    refused = cli.run("sigma", "--d", "1e5000", "--lam", "1", "--r", "0")
     assert refused.returncode == 2 and len(refused.stderr.strip().splitlines()) == 1
     assert "d = 1e5000" in refused.stderr

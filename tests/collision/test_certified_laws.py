@@ -9,8 +9,6 @@ masses.  "Certified contains the mpmath sigma" is the property of the issue.
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from fractions import Fraction
 
 import flint
@@ -236,14 +234,8 @@ def test_bad_finite_law_names_the_part(text, name):
 
 
 # ---------------------------------------------------------------------- CLI ----
-def run(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args], capture_output=True, text=True, timeout=300
-    )
-
-
-def test_cli_finite_law_certified():
-    out = run(
+def test_cli_finite_law_certified(cli):
+    out = cli.run(
         "sigma", "--d", "2", "--lam", "1", "--r", "values:0.2,0.8:weights:1,3", "--digits", "12",
         "--certified", "--json",
     )  # fmt: skip
@@ -262,8 +254,10 @@ def test_cli_finite_law_certified():
 
 
 @pytest.mark.slow
-def test_cli_beta_law_certified():
-    out = run("sigma", "--d", "2", "--lam", "1", "--r", "beta:2:3", "--digits", "8", "--certified")
+def test_cli_beta_law_certified(cli):
+    out = cli.run(
+        "sigma", "--d", "2", "--lam", "1", "--r", "beta:2:3", "--digits", "8", "--certified"
+    )
     assert out.returncode == 0, out.stderr
     assert "certified:" in out.stdout
 
@@ -271,7 +265,7 @@ def test_cli_beta_law_certified():
 @pytest.mark.parametrize(
     "r", ["values:0.2,0.8:weights:1", "values:0.2,1.5:weights:1,1", "values:0.2:wts:1"]
 )
-def test_cli_bad_finite_law_one_line(r):
-    out = run("sigma", "--d", "2", "--lam", "1", "--r", r)
+def test_cli_bad_finite_law_one_line(cli, r):
+    out = cli.run("sigma", "--d", "2", "--lam", "1", "--r", r)
     assert out.returncode == 2 and out.stdout == ""
     assert len(out.stderr.strip().splitlines()) == 1 and "Traceback" not in out.stderr

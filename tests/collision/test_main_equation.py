@@ -7,8 +7,6 @@
 """
 
 import json
-import subprocess
-import sys
 from fractions import Fraction
 
 import flint
@@ -300,27 +298,24 @@ def test_hyp2f1_series_refuses_z_at_one():
 
 
 # -- the same through the CLI (a subprocess) ---------------------------------------
-def run_cli(*args: str) -> dict:
-    out = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", "sigma", *args, "--json"],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+def sigma_json(cli, *args: str) -> dict:
+    out = cli.run("sigma", *args, "--json")
     assert out.returncode == 0, out.stderr
     return json.loads(out.stdout)
 
 
-def test_cli_soft_potential_at_huge_d_certified():
-    row = run_cli("--d", "1e17", "--lam=-0.5", "--r", "0.5", "--digits", "20", "--certified")
+def test_cli_soft_potential_at_huge_d_certified(cli):
+    row = sigma_json(
+        cli, "--d", "1e17", "--lam=-0.5", "--r", "0.5", "--digits", "20", "--certified"
+    )
     with mpmath.workdps(40):  # the enclosure contains the Python API's value
         value = ct.sigma(SoftPotentialModel("1e17", "-0.5", "0.5"), digits=30)
         assert mpmath.mpf(row["lower"]) <= value <= mpmath.mpf(row["upper"])
 
 
-def test_cli_three_equal_species_certified():
+def test_cli_three_equal_species_certified(cli):
     args = ("--masses", "3,3,3", "--fractions", "0.25,0.25,0.5", "--certified")
-    row = run_cli("--d", "2", "--lam", "0", "--r", "0.1", "--digits", "20", *args)
+    row = sigma_json(cli, "--d", "2", "--lam", "0", "--r", "0.1", "--digits", "20", *args)
     with mpmath.workdps(40):  # equal masses: the paper's exponent (see above)
         value = ct.sigma(2, 0, "0.1", digits=30)
         assert mpmath.mpf(row["lower"]) <= value <= mpmath.mpf(row["upper"])

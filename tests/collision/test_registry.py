@@ -9,7 +9,6 @@ solver), the paper's model where a model reduces to it exactly, and Arb enclosur
 
 import ast
 import json
-import subprocess
 import sys
 from fractions import Fraction
 from pathlib import Path
@@ -35,12 +34,6 @@ from cascade_theory.sim.scene import scene_from_dict
 from tests.collision.quadrature import root_by_quadrature
 
 PACKAGE = Path(__file__).resolve().parents[2] / "cascade_theory"
-
-
-def run(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args], capture_output=True, text=True, timeout=600
-    )
 
 
 # -- the registry: one reader, and every model prints back to its text ---------------------
@@ -84,7 +77,7 @@ def test_text_round_trip_for_random_parameters(d, lam, lo, width, k):
         assert again.as_dict() == model.as_dict()
 
 
-def test_cli_python_and_scene_read_one_spelling_alike():
+def test_cli_python_and_scene_read_one_spelling_alike(cli):
     from_cli = model_from_options("3", "1", "uniform:0.6:0.95")
     from_scene = model_from_table({"restitution": "uniform:0.6:0.95"}, 3, 1.0, "0")
     assert from_cli.as_dict() == from_scene.as_dict() == parse_model(from_cli.text()).as_dict()
@@ -205,8 +198,8 @@ def significant(cell: str) -> int:
     return len(cell.replace("-", "").replace(".", "").lstrip("0"))
 
 
-def test_certified_model_table_prints_every_digit_it_claims():
-    res = run(
+def test_certified_model_table_prints_every_digit_it_claims(cli):
+    res = cli.run(
         "table", "--d", "2,3", "--lam", "1", "--r", "uniform:0.6:0.95", "--digits", "12",
         "--certified", "--format", "csv",
     )  # fmt: skip
@@ -234,8 +227,8 @@ def test_uncertified_mixed_lam_table_keeps_trailing_zeros():
     assert t8.rows[0][-1] == "4.149219166619"  # ref. (a) of the README, 13 digits
 
 
-def test_latex_table_of_a_law_has_numbers_in_every_numeric_column():
-    res = run("table", "--d", "3", "--lam", "1", "--r", "uniform:0.6:0.95", "--format", "latex")
+def test_latex_table_of_a_law_has_numbers_in_every_numeric_column(cli):
+    res = cli.run("table", "--d", "3", "--lam", "1", "--r", "uniform:0.6:0.95", "--format", "latex")
     assert res.returncode == 0, res.stderr
     body = res.stdout.split("\\midrule")[1].split("\\bottomrule")[0]
     for row in body.strip().splitlines():
@@ -255,8 +248,8 @@ def test_latex_table_of_a_mixture_has_masses_and_fractions_as_columns():
     assert t.rows[0][:9] == ("2", "0", "0.1", "1", "4", "0.3", "0.7", "1", "1")
 
 
-def test_model_table_json_and_workers():
-    res = run(
+def test_model_table_json_and_workers(cli):
+    res = cli.run(
         "table", "--d", "2,3", "--lam", "1", "--r", "beta:2:3", "--digits", "8", "--json",
         "--workers", "2",
     )  # fmt: skip
@@ -284,8 +277,10 @@ def test_model_table_runs_on_the_executor_it_is_given():
 
 
 # -- defect 6: --certified with lam across 0 ---------------------------------------------------
-def test_certified_sigma_lists_mixing_models_and_lam():
-    res = run("sigma", "--d", "3", "--lam=-0.5,1", "--r", "0.5", "--certified", "--digits", "15")
+def test_certified_sigma_lists_mixing_models_and_lam(cli):
+    res = cli.run(
+        "sigma", "--d", "3", "--lam=-0.5,1", "--r", "0.5", "--certified", "--digits", "15"
+    )
     assert res.returncode == 0, res.stderr
     lines = res.stdout.splitlines()
     assert len(lines) == 2

@@ -18,7 +18,6 @@ import numpy as np
 import pytest
 
 import cascade_theory as ct
-from cascade_theory import cli
 from cascade_theory.collision import RandomRestitutionModel, unregister_law
 from cascade_theory.core.params import exact
 from cascade_theory.core.precision import to_arb, to_mpf
@@ -87,12 +86,13 @@ def test_sigma_of_the_registered_law(ramp):
     assert ct.sigma(3, 1, "0.2", digits=15) < value < ct.sigma(3, 1, "0.6", digits=15)
 
 
-def test_cli_certifies_the_registered_law(ramp, capsys):
-    status = cli.main(
-        ["sigma", "--d", "3", "--lam", "1", "--r", ramp, "--certified", "--digits", "12"]
+def test_cli_certifies_the_registered_law(cli, ramp):
+    # in this process: the law is registered here, not in a fresh interpreter
+    result = cli.call(
+        "sigma", "--d", "3", "--lam", "1", "--r", ramp, "--certified", "--digits", "12"
     )
-    out = capsys.readouterr().out
-    assert status == 0
+    out = result.stdout
+    assert result.returncode == 0
     line = next(x for x in out.splitlines() if x.startswith("certified:"))
     lower, _, upper = line.split("certified: ")[1].split("  (")[0].partition(" <= sigma <= ")
     assert mpmath.mpf(lower) <= reference(3, 1) <= mpmath.mpf(upper)

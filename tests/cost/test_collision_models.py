@@ -11,10 +11,6 @@ report (docs/cost.md).
 import ast
 import json
 import math
-import os
-import subprocess
-import sys
-import time
 from importlib import resources
 from pathlib import Path
 
@@ -43,22 +39,7 @@ from cascade_theory.cost.prediction import (
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def run(*args, timeout=120):
-    """``python -m cascade_theory ARGS`` in the repository (as the cost-control tests run it)."""
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    start = time.perf_counter()
-    out = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=env,
-        cwd=ROOT,
-    )
-    return out, time.perf_counter() - start
-
-
-def assert_refused(out, seconds, *needles):
+def assert_refused(out, *needles):
     """Exit 2, one line on stderr naming the prediction and the budget, nothing on stdout."""
     assert out.returncode == 2, out.stderr
     assert out.stdout == ""
@@ -67,7 +48,7 @@ def assert_refused(out, seconds, *needles):
     assert "predicted to take" in lines[0] and "--max-seconds" in lines[0]
     for needle in needles:
         assert needle in lines[0], lines[0]
-    assert seconds < 30
+    assert out.seconds < 30
 
 
 def stored() -> dict:
@@ -199,69 +180,65 @@ def test_the_data_file_records_how_it_was_measured():
         ("values:0.2,0.8:weights:1,3", "3000", "0.001"),
     ],
 )
-def test_sigma_of_a_random_r_is_refused_before_any_work(r, digits, budget):
+def test_sigma_of_a_random_r_is_refused_before_any_work(cli, r, digits, budget):
     # predicted 50-100 times the budget; the old prediction (sigma(3, 1, 0)'s law, ~2 ms)
     # let a random-r sigma run for seconds and exit 0
-    out, seconds = run(
+    out = cli.run(
         "sigma", "--d", "3", "--lam", "1", "--r", r, "--digits", digits, "--max-seconds", budget
     )
-    assert_refused(out, seconds, "sigma of ", f"{digits} digits", "cheaper:")
+    assert_refused(out, "sigma of ", f"{digits} digits", "cheaper:")
 
 
-def test_sigma_of_a_uniform_law_at_400_digits_is_refused():
+def test_sigma_of_a_uniform_law_at_400_digits_is_refused(cli):
     # predicted about 17 s (it ran 17 s on 0.03 s predicted); whether a --digits option
     # fits 1 s depends on the machine factor, so only the refusal is asserted
-    out, seconds = run(
-        "sigma", "--d", "3", "--lam", "1", "--r", "uniform:0.6:0.95", "--digits", "400",
+    out = cli.run("sigma", "--d", "3", "--lam", "1", "--r", "uniform:0.6:0.95", "--digits", "400",
         "--max-seconds", "1",
     )  # fmt: skip
-    assert_refused(out, seconds, "random-restitution at 400 digits", "cheaper:")
+    assert_refused(out, "random-restitution at 400 digits", "cheaper:")
 
 
-def test_a_certified_species_mixture_is_refused_with_its_own_law():
-    out, seconds = run(
-        "sigma", "--d", "3", "--lam", "1", "--r", "0", "--masses", "1,10",
+def test_a_certified_species_mixture_is_refused_with_its_own_law(cli):
+    out = cli.run("sigma", "--d", "3", "--lam", "1", "--r", "0", "--masses", "1,10",
         "--fractions", "0.5,0.5", "--digits", "3000", "--certified", "--max-seconds", "0.01",
     )  # fmt: skip
-    assert_refused(out, seconds, "species-mixture at 3000 digits")
+    assert_refused(out, "species-mixture at 3000 digits")
 
 
-def test_a_model_table_is_refused_before_any_work():
-    out, seconds = run(
-        "table", "--d", "2,3", "--lam", "1", "--r", "beta:2:3", "--max-seconds", "0.02"
-    )
-    assert_refused(out, seconds, "a table of random-restitution", "(2 points)")
+def test_a_model_table_is_refused_before_any_work(cli):
+    out = cli.run("table", "--d", "2,3", "--lam", "1", "--r", "beta:2:3", "--max-seconds", "0.02")
+    assert_refused(out, "a table of random-restitution", "(2 points)")
 
 
-def test_phi_in_d_greater_than_1_is_refused_before_the_solve():
+def test_phi_in_d_greater_than_1_is_refused_before_the_solve(cli):
     # one cold solve of cutoff_d: seconds; it ran 7 s under --max-seconds 1
-    out, seconds = run(
+    out = cli.run(
         "phi", "--d", "3", "--lam", "0.5", "--r", "0.5", "--x", "1", "--max-seconds", "0.05"
     )
-    assert_refused(out, seconds, "phi (d = 3, r = 1/2, 1 solve of cutoff_d)")
-    out, seconds = run(
+    assert_refused(out, "phi (d = 3, r = 1/2, 1 solve of cutoff_d)")
+    out = cli.run(
         "phi", "--d", "2", "--lam", "0.5,1", "--r", "0", "--x", "1", "--max-seconds", "0.05"
     )
-    assert_refused(out, seconds, "2 solves of cutoff_d")
+    assert_refused(out, "2 solves of cutoff_d")
 
 
-def test_phi_in_d_greater_than_1_checks_its_parameters_before_predicting():
-    out, _ = run("phi", "--d", "5", "--lam", "1", "--x", "1", "--max-seconds", "0.01")
+def test_phi_in_d_greater_than_1_checks_its_parameters_before_predicting(cli):
+    out = cli.run("phi", "--d", "5", "--lam", "1", "--x", "1", "--max-seconds", "0.01")
     assert out.returncode == 2 and "Traceback" not in out.stderr
     assert "d = 5 is out of range" in out.stderr and "predicted" not in out.stderr
 
 
-def test_a_viscoelastic_r_gives_its_own_error_not_a_budget_refusal():
-    out, _ = run(
+def test_a_viscoelastic_r_gives_its_own_error_not_a_budget_refusal(cli):
+    out = cli.run(
         "sigma", "--d", "3", "--lam", "1", "--r", "viscoelastic:0.9:0", "--max-seconds", "0.01"
     )
     assert out.returncode == 2 and "Traceback" not in out.stderr
     assert "no exponent" in out.stderr and "predicted to take" not in out.stderr
 
 
-def test_phi_json_away_from_the_paper_series_has_its_prediction_and_time():
+def test_phi_json_away_from_the_paper_series_has_its_prediction_and_time(cli):
     # d = 1, r = 1/2 takes the cutoff_d path of d > 1 (the cheapest solve, about 2 s)
-    out, _ = run("phi", "--d", "1", "--r", "0.5", "--lam", "1", "--x", "0.5,1", "--json")
+    out = cli.run("phi", "--d", "1", "--r", "0.5", "--lam", "1", "--x", "0.5,1", "--json")
     assert out.returncode == 0, out.stderr
     first, second = (json.loads(line) for line in out.stdout.splitlines())
     assert first["method"] == "cutoff_d"

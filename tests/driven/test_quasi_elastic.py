@@ -1,5 +1,3 @@
-import subprocess
-import sys
 from fractions import Fraction
 
 import mpmath
@@ -88,16 +86,10 @@ def test_sigma_near_elastic_exact_kappa_3d_hard_spheres():
         assert abs(value - (6 - 2 * mpmath.mpf(10) ** -100)) < 6 * mpmath.mpf(10) ** -150
 
 
-def test_cli_sigma_sixty_nines_certified():
+def test_cli_sigma_sixty_nines_certified(cli):
     # The command of issue 19 item 1 ended in a ZeroDivisionError traceback (exit 1).
     args = ["sigma", "--d", "3", "--lam", "1", "--r", "0." + "9" * 60, "--digits", "30"]
-    out = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args, "--certified"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
+    out = cli.run(*args, "--certified")
     assert out.returncode == 0, out.stderr
     assert "Traceback" not in out.stderr
     assert "6.00000000000000000000000000000" in out.stdout  # 6 - 2e-60 to 30 digits

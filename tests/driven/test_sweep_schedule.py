@@ -1,7 +1,6 @@
 """How a sweep hands out its work: warm-up, largest-first order, byte-identical results."""
 
 import os
-import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from fractions import Fraction
@@ -121,15 +120,11 @@ def test_threads_take_turns_with_the_global_precision():
 
 
 @pytest.mark.slow
-def test_cold_table_at_1000_digits_is_byte_identical_for_1_and_2_workers():
+def test_cold_table_at_1000_digits_is_byte_identical_for_1_and_2_workers(cli):
     grid = ["--d", "2:5:1", "--lam", "0,0.5,1", "--r", "0:0.9:0.3", "--digits", "1000"]
-    command = [sys.executable, "-m", "cascade_theory", "table", *grid, "--format", "csv"]
-    outputs = [
-        subprocess.run(
-            [*command, "--workers", w], capture_output=True, check=True, cwd=ROOT, timeout=300
-        ).stdout
-        for w in ("1", "2")
-    ]
+    runs = [cli.run("table", *grid, "--format", "csv", "--workers", w, text=False) for w in "12"]
+    assert [out.returncode for out in runs] == [0, 0], [out.stderr for out in runs]
+    outputs = [out.stdout for out in runs]
     assert outputs[0] == outputs[1]
     assert outputs[0].count(b"\n") >= 48  # every point of the grid, one row each
 

@@ -1,7 +1,5 @@
 import itertools
 import json
-import subprocess
-import sys
 from fractions import Fraction
 
 import mpmath
@@ -85,13 +83,8 @@ def test_ledger_carries_the_suite(ledger):
 
 
 @pytest.mark.slow
-def test_cli_prove_json():
-    out = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", "prove", "--json"],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+def test_cli_prove_json(cli):
+    out = cli.run("prove", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     assert data["summary"]["failed"] == 0

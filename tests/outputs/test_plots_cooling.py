@@ -1,8 +1,5 @@
 """The phi_d figures (cascade_theory.outputs.plots_cooling): registered, drawn from small inputs."""
 
-import subprocess
-import sys
-
 import pytest
 
 from cascade_theory.outputs import plots, plots_cooling
@@ -45,13 +42,8 @@ def test_svg_by_suffix(tmp_path):
     assert b"<svg" in out.read_bytes()[:500]
 
 
-def test_cli_lists_them():
-    proc = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", "plot", "--list"],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+def test_cli_lists_them(cli):
+    proc = cli.run("plot", "--list")
     assert proc.returncode == 0, proc.stderr
     for name in NAMES:
         assert name in proc.stdout

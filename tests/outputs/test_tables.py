@@ -1,8 +1,6 @@
 import csv
 import io
 import signal
-import subprocess
-import sys
 import time
 from fractions import Fraction
 from pathlib import Path
@@ -108,15 +106,9 @@ def test_atomic_write_leaves_nothing_on_error(tmp_path):
     assert target.read_text() == "ok\n" and len(list(tmp_path.iterdir())) == 1
 
 
-def cli(*args, **kw):
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args], capture_output=True, text=True, **kw
-    )
-
-
-def test_cli_table_to_file(tmp_path):
+def test_cli_table_to_file(cli, tmp_path):
     out = tmp_path / "s.tex"
-    res = cli(
+    res = cli.run(
         "table",
         "--d",
         "2,3",
@@ -137,40 +129,32 @@ def test_cli_table_to_file(tmp_path):
     assert out.read_text().count("\\\\") == 13  # header + 12 rows
 
 
-def test_cli_table_refuses_before_work(tmp_path):
+def test_cli_table_refuses_before_work(cli, tmp_path):
     out = tmp_path / "s.csv"
-    res = cli("table", "--d", "2", "--lam", "1", "--r", "0:1:0.5", "--out", str(out))
+    res = cli.run("table", "--d", "2", "--lam", "1", "--r", "0:1:0.5", "--out", str(out))
     assert res.returncode == 2 and "r = 1" in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
     assert not out.exists()
 
 
-def test_cli_table_interrupt_is_clean(tmp_path):
+def test_cli_table_interrupt_is_clean(cli, tmp_path):
     out = tmp_path / "big.csv"
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "cascade_theory",
-            "table",
-            "--d",
-            "1.5:9.5:0.5",
-            "--lam",
-            "0:1:0.1",
-            "--r",
-            "0:0.99:0.01",
-            "--digits",
-            "200",
-            "--workers",
-            "2",
-            "--format",
-            "csv",
-            "--out",
-            str(out),
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
+    proc = cli.popen(
+        "table",
+        "--d",
+        "1.5:9.5:0.5",
+        "--lam",
+        "0:1:0.1",
+        "--r",
+        "0:0.99:0.01",
+        "--digits",
+        "200",
+        "--workers",
+        "2",
+        "--format",
+        "csv",
+        "--out",
+        str(out),
     )
     time.sleep(3)
     proc.send_signal(signal.SIGINT)
@@ -180,8 +164,8 @@ def test_cli_table_interrupt_is_clean(tmp_path):
     assert list(tmp_path.iterdir()) == []  # no partial file
 
 
-def test_cli_tables_check():
-    res = cli("tables", "--workers", "1", cwd=ROOT)
+def test_cli_tables_check(cli):
+    res = cli.run("tables", "--workers", "1", cwd=ROOT)
     assert res.returncode == 0, res.stderr
     assert "12 files in tables/ are current" in res.stdout
 

@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import signal
 import subprocess
-import sys
 import textwrap
 import time
 from pathlib import Path
@@ -66,20 +65,14 @@ gas.run_gas_until = _marked
 """
 
 
-def interrupt_after(code: str, wait: float, tmp_path: Path) -> tuple[subprocess.Popen, float]:
+def interrupt_after(cli, code: str, wait: float, tmp_path: Path) -> tuple[subprocess.Popen, float]:
     """Run ``code``; ``wait`` seconds after its gas run starts, SIGINT; returns the stop delay.
 
     The start is the end of the first ``run_gas_until`` call (``gas.warm_up``, which
     compiles; a marker file), not a fixed time: in a fresh environment numba compiles for
     longer than any fixed wait.
     """
-    proc = subprocess.Popen(
-        [sys.executable, "-c", READY + code],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=tmp_path,
-    )
+    proc = cli.python_popen("-c", READY + code, cwd=tmp_path)
     start = time.monotonic()
     while not (tmp_path / "ready").exists():
         assert proc.poll() is None, proc.communicate()
@@ -97,7 +90,7 @@ def interrupt_after(code: str, wait: float, tmp_path: Path) -> tuple[subprocess.
 
 
 @pytest.mark.slow
-def test_cli_simulate_stops_within_seconds_of_sigint(tmp_path):
+def test_cli_simulate_stops_within_seconds_of_sigint(cli, tmp_path):
     """Inside a 130 s kernel stretch (0 to the warm-up end 4e4 tau0), SIGINT stops the run.
 
     The old kernel would have run to 4e4 tau0 before Python saw the signal.  The
@@ -107,8 +100,8 @@ def test_cli_simulate_stops_within_seconds_of_sigint(tmp_path):
     scene.write_text(LONG_SCENE)
     out = tmp_path / "out"
     args = ["simulate", str(scene), "--json", "--out", str(out)]
-    code = f"from cascade_theory.cli.app import main\nsys.exit(main({args!r}))\n"
-    proc, delay = interrupt_after(code, 3.0, tmp_path)
+    code = f"from cascade_theory.cli import main\nsys.exit(main({args!r}))\n"
+    proc, delay = interrupt_after(cli, code, 3.0, tmp_path)
     assert delay < 5.0, f"SIGINT took {delay:.1f} s to stop the gas"
     assert proc.returncode == 130
     assert "Traceback" not in proc.err
@@ -121,7 +114,7 @@ def test_cli_simulate_stops_within_seconds_of_sigint(tmp_path):
 
 
 @pytest.mark.slow
-def test_python_run_returns_a_partial_result_that_says_what_it_holds(tmp_path):
+def test_python_run_returns_a_partial_result_that_says_what_it_holds(cli, tmp_path):
     scene = tmp_path / "long.toml"
     scene.write_text(LONG_SCENE)
     script = textwrap.dedent(
@@ -132,7 +125,7 @@ def test_python_run_returns_a_partial_result_that_says_what_it_holds(tmp_path):
         print(json.dumps(res, allow_nan=False))
         """
     )
-    proc, delay = interrupt_after(script, 3.0, tmp_path)
+    proc, delay = interrupt_after(cli, script, 3.0, tmp_path)
     assert delay < 5.0 and proc.returncode == 0, proc.err
     data = strict_loads(proc.out)
     reason = data["partial_reason"]

@@ -3,8 +3,6 @@
 import json
 import os
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -89,15 +87,9 @@ def test_four_quick_cascade_replicas_cover_eq_main():
     assert c["sigma_estimate"] == pytest.approx(np.mean([r["sigma_estimate"] for r in ens]))
 
 
-def _cli(*args, **kw):
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args], capture_output=True, text=True, **kw
-    )
-
-
 @pytest.mark.slow
-def test_cli_replicas_json_and_out(tmp_path):
-    out = _cli("simulate", QUICK, "--replicas", "2", "--workers", "2", "--json", "--out",
+def test_cli_replicas_json_and_out(cli, tmp_path):
+    out = cli.run("simulate", QUICK, "--replicas", "2", "--workers", "2", "--json", "--out",
                str(tmp_path / "ens"))  # fmt: skip
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
@@ -111,8 +103,8 @@ def test_cli_replicas_json_and_out(tmp_path):
     [("--replicas", "1"), ("--replicas", "x"), ("--replicas", "2", "--workers", "0"),
      ("--workers", "2",)],
 )  # fmt: skip
-def test_cli_replicas_bad_input(args, tmp_path):
-    out = _cli("simulate", QUICK, *args, "--out", str(tmp_path / "o"))
+def test_cli_replicas_bad_input(cli, args, tmp_path):
+    out = cli.run("simulate", QUICK, *args, "--out", str(tmp_path / "o"))
     assert out.returncode == 2 and out.stderr.count("\n") == 1 and "Traceback" not in out.stderr
     assert not (tmp_path / "o" / "ensemble.json").exists()
 
@@ -123,12 +115,9 @@ def _children(pid: int) -> list[int]:
 
 
 @pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs Linux /proc")
-def test_cli_replicas_ctrl_c_exits_130_with_the_workers_gone():
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "cascade_theory", "simulate", "cascade-3d-hard-spheres",
-         "--replicas", "4", "--workers", "2"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
-    )  # fmt: skip
+def test_cli_replicas_ctrl_c_exits_130_with_the_workers_gone(cli):
+    proc = cli.popen("simulate", "cascade-3d-hard-spheres", "--replicas", "4", "--workers", "2",
+                     start_new_session=True)  # fmt: skip
     deadline = time.monotonic() + 60
     while len(_children(proc.pid)) < 2 and time.monotonic() < deadline:
         time.sleep(0.1)

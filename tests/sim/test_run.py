@@ -1,6 +1,4 @@
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -106,21 +104,8 @@ def test_ensemble_through_the_executor():
 
 
 @pytest.mark.slow
-def test_cli_simulate_json_and_out(tmp_path):
-    out = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "cascade_theory",
-            "simulate",
-            "cascade-3d-hard-spheres-quick",
-            "--json",
-            "--out",
-            str(tmp_path),
-        ],
-        capture_output=True,
-        text=True,
-    )
+def test_cli_simulate_json_and_out(cli, tmp_path):
+    out = cli.run("simulate", "cascade-3d-hard-spheres-quick", "--json", "--out", tmp_path)
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     for key in ("scene", "sigma_estimate", "sigma_ci", "sigma_theory", "events", "wall_seconds"):
@@ -128,14 +113,10 @@ def test_cli_simulate_json_and_out(tmp_path):
     assert (tmp_path / "result.json").exists()
 
 
-def test_cli_scenes_and_refusal():
-    out = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", "scenes"], capture_output=True, text=True
-    )
+def test_cli_scenes_and_refusal(cli):
+    out = cli.run("scenes")
     assert out.returncode == 0 and "cascade-2d-maxwell" in out.stdout
-    out = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", "simulate", "nope"], capture_output=True, text=True
-    )
+    out = cli.run("simulate", "nope")
     assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1
 
 

@@ -134,12 +134,10 @@ def test_recorded_viscoelastic_run_is_reproduced():
         assert round(row["adiabatic"], 4) == guess
 
 
-def test_cli_sigma_refuses_a_velocity_dependent_law(capsys):
+def test_cli_sigma_refuses_a_velocity_dependent_law(cli):
     """One line on stderr, exit 2, no traceback: r(g_n) has no exponent."""
-    from cascade_theory.cli.app import main
-
-    code = main(["sigma", "--d", "3", "--lam", "1", "--r", "viscoelastic:0.9:0"])
-    err = capsys.readouterr().err
-    assert code == 2
+    result = cli.call("sigma", "--d", "3", "--lam", "1", "--r", "viscoelastic:0.9:0")
+    err = result.stderr
+    assert result.returncode == 2
     assert err.count("\n") == 1 and err.startswith("cascade-theory: error: r = viscoelastic:9/10:0")
     assert "Traceback" not in err
