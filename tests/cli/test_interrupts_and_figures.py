@@ -305,6 +305,7 @@ def test_plot_simulation_refusals_are_one_line(cli, tmp_path, args, needle):
     assert list(tmp_path.iterdir()) == []  # nothing written
 
 
+@pytest.mark.slow
 def test_plot_simulation_of_a_result_without_figure_data_says_why(cli, tmp_path):
     # the quick scene measures the exponent only (no distribution): nothing to draw
     proc = cli.run("simulate", "cascade-3d-hard-spheres-quick", "--out", str(tmp_path / "q"))
@@ -318,6 +319,7 @@ def test_plot_simulation_of_a_result_without_figure_data_says_why(cli, tmp_path)
 
 
 # -------------------------------------------- item 12: plot sigma-vs-r --d --lam ----
+@pytest.mark.slow
 def test_plot_sigma_vs_r_takes_d_and_lam_lists(cli, tmp_path):
     # text as <text> elements (not paths), so the legend can be read from the SVG
     rc = tmp_path / "mpl"
@@ -350,6 +352,7 @@ def test_plot_sigma_vs_r_refusals_are_one_line(cli, tmp_path, args, needle):
 
 
 # ------------------------------------- simulate: --figure, the printed reason ----
+@pytest.mark.slow
 def test_simulate_figure_option_names_the_file_and_its_type(cli, tmp_path):
     scene = tmp_path / "c.toml"
     scene.write_text(

@@ -40,6 +40,7 @@ def test_paper_value_matches_independent_quadrature(cli):
 
 
 # -- random restitution ---------------------------------------------------------------------
+@pytest.mark.slow
 def test_uniform_restitution_matches_quadrature_over_r(cli):
     data = json_sigma(cli, "--d", "3", "--lam", "1", "--r", "uniform:0:0.5", "--digits", "15")
     assert data["model"] == {
@@ -65,6 +66,7 @@ def test_uniform_law_of_zero_width_is_the_paper(cli):
     assert point["sigma"].startswith("3.19520")  # Sec. V: sigma = 3.19520 (d = 2, Maxwell)
 
 
+@pytest.mark.slow
 def test_certified_uniform_law_and_refused_viscoelastic_law(cli):
     data = json_sigma(
         cli, "--d", "3", "--lam", "1", "--r", "uniform:0:0.5", "--digits", "15", "--certified"
@@ -79,6 +81,7 @@ def test_certified_uniform_law_and_refused_viscoelastic_law(cli):
     assert "certified models:" in out.stderr and "Traceback" not in out.stderr
 
 
+@pytest.mark.slow
 def test_beta_law_uncertified_value(cli):
     data = json_sigma(cli, "--d", "3", "--lam", "1", "--r", "beta:1:1", "--digits", "15")
     # Beta(1, 1) is the uniform law on [0, 1): the quadrature over r with Gauss-Legendre on
@@ -107,6 +110,7 @@ def test_soft_potential_negative_lam_matches_quadrature(cli):
 
 
 # -- species mixtures -----------------------------------------------------------------------
+@pytest.mark.slow
 def test_equal_masses_give_eq_main_to_every_digit(cli):
     paper = json_sigma(cli, "--d", "2", "--lam", "1", "--r", "0", "--digits", "20")
     mix = json_sigma(
@@ -203,6 +207,7 @@ def test_table_with_model_options(cli, tmp_path):
     assert abs(mpmath.mpf(cells[3]) - ref) < mpmath.mpf("1e-10")
 
 
+@pytest.mark.slow
 def test_table_binary_mixtures_reproduces_committed_file(cli, tmp_path):
     from pathlib import Path
 
@@ -220,6 +225,7 @@ def test_table_without_axes_names_them(cli):
     assert out.returncode == 2 and "required: --d" in out.stderr
 
 
+@pytest.mark.slow
 def test_uniform_law_up_to_one_as_the_issue_writes_it(cli):
     # `--r uniform:0:1` (issue 14's own example): r = 1 has probability zero.  Reference:
     # Eq. (main) (times q^s) averaged over r in [0, 1] by mpmath.quad, root by findroot at

@@ -151,6 +151,7 @@ def test_strict_json_has_no_nan():
     assert set(data["null_reasons"]) == {"v0", "V", "rows[1]"}
 
 
+@pytest.mark.slow
 def test_cli_simulate_json_is_strict_when_values_are_missing(cli):
     # an interrupted gas run has no median speed yet: v0 = NaN (sim/run.py); the CLI must
     # still print valid JSON that says why the value is missing

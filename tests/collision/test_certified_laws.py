@@ -157,6 +157,7 @@ def test_beta_enclosure_contains_sigma(d, lam, a, b):
     _check(RandomRestitutionModel(d, lam, BetaLaw(a, b)))
 
 
+@pytest.mark.slow
 def test_beta_one_one_is_uniform_zero_one():
     """Beta(1, 1) = uniform:0:1; the two proofs (end pieces vs the closed 3F2) share no code."""
     beta = sigma_enclosure(RandomRestitutionModel(3, 1, BetaLaw(1, 1)), digits=12)

@@ -33,7 +33,24 @@ def test_every_registered_law_has_a_model_here():
         assert name in spelled, f"the law {name} is registered but not in the battery"
 
 
-@pytest.mark.parametrize("check", list(CHECKS), ids=list(CHECKS))
-@pytest.mark.parametrize("family", list(MODELS), ids=list(MODELS))
+# the quadratures over a continuous law of r take seconds each: the full suite runs them,
+# the fast tier (-m "not slow") leaves them out
+SLOW = {
+    ("uniform", "root function vs quadrature"),
+    ("uniform", "sigma inside the bounds"),
+    ("uniform", "enclosure and certified digits"),
+    ("uniform", "engines"),
+    ("uniform to r = 1", "root function vs quadrature"),
+}
+CASES = [
+    pytest.param(
+        family, check, id=f"{family}-{check}", marks=[pytest.mark.slow] * ((family, check) in SLOW)
+    )
+    for family in MODELS
+    for check in CHECKS
+]
+
+
+@pytest.mark.parametrize(("family", "check"), CASES)
 def test_conformance(family, check):
     CHECKS[check](parse_model(MODELS[family]))

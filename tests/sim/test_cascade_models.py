@@ -54,6 +54,7 @@ def check_against_theory(model, **kw) -> None:
 HEAD_ON = FunctionAngleLaw(lambda mu: 1 + 3 * mu, lambda mu: 1 + 3 * mu, 4.0, "1 + 3 mu")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "model",
     [
@@ -73,7 +74,7 @@ def test_random_restitution_cascade(model):
     [
         AngleModel(3, 1, 0, PowerAngleLaw(2)),
         AngleModel(2, 0, "0.5", PowerAngleLaw("-0.25")),
-        AngleModel(3, 0, 0, HEAD_ON),
+        pytest.param(AngleModel(3, 0, 0, HEAD_ON), marks=pytest.mark.slow),
     ],
     ids=repr,
 )

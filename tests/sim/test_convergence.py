@@ -42,6 +42,7 @@ def test_power_fit_recovers_an_exact_limit(s_inf, a, w):
     assert fit["dof"] == 3 and fit["chi2"] < 1e-6
 
 
+@pytest.mark.slow
 def test_power_fit_errors_cover_the_known_limit():
     """200 noisy synthetic scans with limit 3.2: the 2-sigma interval covers it ~95% of times."""
     rng = np.random.default_rng(12)
@@ -84,6 +85,7 @@ def power_law_probabilities(edges, k):
     return masses / masses.sum()
 
 
+@pytest.mark.slow
 def test_local_exponent_recovers_sigma_with_an_honest_error():
     """Counts drawn from v^-(sigma - d + 1) in d = 3: pulls within 4 sem, spread about 1."""
     rng = np.random.default_rng(8)

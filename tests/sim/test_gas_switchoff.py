@@ -143,6 +143,7 @@ def _synthetic(phi, rate, t_star, rng, groups=20, per_group=2000):
     return BranchCounts(edges, times, times, stat, cooled, 0.33, 29.3, 2.6, 14.7, 200, 0)
 
 
+@pytest.mark.slow
 def test_collapse_recovers_the_haff_slope_and_its_error(phi2, phi1):
     """Synthetic branches at the scene's statistics: slope within 3 jackknife errors, and a
     10% wrong rate would be many errors away."""

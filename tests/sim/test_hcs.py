@@ -230,6 +230,7 @@ def _exponential_tail_counts(d, A, b, blocks=10, n=200000, seed=9):
     )
 
 
+@pytest.mark.slow
 @pytest.mark.machine
 def test_tail_fit_recovers_an_exponential_and_excludes_b_off_by_ten_percent():
     fit = tail_fit(_exponential_tail_counts(2, 3.0, 1.0, n=1000000), 2, 1.0)

@@ -23,6 +23,7 @@ def test_mle_recovers_exact_binned_power_law():
         )
 
 
+@pytest.mark.slow
 def test_interval_coverage_on_synthetic_power_laws():
     # Pareto samples, speed density v^-k on [1, 100] in d = 2 -> sigma = k + 1.
     # Nominal 95%: over 200 repetitions the count covered is Binomial(200, 0.95): mean 190,

@@ -218,6 +218,7 @@ def test_cooling_cascade_collapses_onto_phi(lam):
     assert abs(res["cutoff_fit"]["A"] / 2 - 1) < 0.3
 
 
+@pytest.mark.slow
 def test_bins_conserve_and_collapse():
     from cascade_theory.sim.bins import cooling_run
     from cascade_theory.sim.observe import cutoff_collapse

@@ -38,6 +38,7 @@ def _run_with(model, monkeypatch, **kw):
     return cascade.run_cascade(scene)
 
 
+@pytest.mark.slow
 def test_constant_law_is_the_paper_cascade_bit_for_bit(monkeypatch):
     """Same random numbers, same events: the histograms agree to the last bit."""
     paper = _run_with(PaperModel(3, 1, "0.5"), monkeypatch, v_min=1e-5)
@@ -58,6 +59,7 @@ def test_speed_blind_models_sample_as_before():
     assert np.array_equal(a1, a2) and np.array_equal(b1, b2)
 
 
+@pytest.mark.slow
 def test_elastic_law_c1_zero_gives_d_plus_2_plus_lam():
     """C1 = C2 = 0: r = 1, sigma = d + 2 + lam = 6 (closed form above), measured and guessed."""
     res = cascade.run_cascade(_scene(law="viscoelastic:0:0", lines=40000))
