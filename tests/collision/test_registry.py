@@ -95,6 +95,7 @@ def test_registry_refuses_what_does_not_combine():
 
 
 # -- defect 5: the Python API takes what the CLI takes -------------------------------------
+@pytest.mark.slow
 def test_sigma_reads_a_law_of_r_as_text():
     # the same number by the object (the API that worked before) and by Gauss-Legendre
     # nodes of the uniform law in the independent quadrature of Eq. (root)
@@ -198,6 +199,7 @@ def significant(cell: str) -> int:
     return len(cell.replace("-", "").replace(".", "").lstrip("0"))
 
 
+@pytest.mark.slow
 def test_certified_model_table_prints_every_digit_it_claims(cli):
     res = cli.run(
         "table", "--d", "2,3", "--lam", "1", "--r", "uniform:0.6:0.95", "--digits", "12",
@@ -227,6 +229,7 @@ def test_uncertified_mixed_lam_table_keeps_trailing_zeros():
     assert t8.rows[0][-1] == "4.149219166619"  # ref. (a) of the README, 13 digits
 
 
+@pytest.mark.slow
 def test_latex_table_of_a_law_has_numbers_in_every_numeric_column(cli):
     res = cli.run("table", "--d", "3", "--lam", "1", "--r", "uniform:0.6:0.95", "--format", "latex")
     assert res.returncode == 0, res.stderr
@@ -248,6 +251,7 @@ def test_latex_table_of_a_mixture_has_masses_and_fractions_as_columns():
     assert t.rows[0][:9] == ("2", "0", "0.1", "1", "4", "0.3", "0.7", "1", "1")
 
 
+@pytest.mark.slow
 def test_model_table_json_and_workers(cli):
     res = cli.run(
         "table", "--d", "2,3", "--lam", "1", "--r", "beta:2:3", "--digits", "8", "--json",
@@ -259,6 +263,7 @@ def test_model_table_json_and_workers(cli):
     assert {"a", "b", "sigma"} <= set(record["rows"][0])
 
 
+@pytest.mark.slow
 def test_model_table_runs_on_the_executor_it_is_given():
     from concurrent.futures import ThreadPoolExecutor
 

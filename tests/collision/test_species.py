@@ -288,6 +288,7 @@ def test_certified_enclosure_contains_the_verified_value():
     assert text == mpmath.nstr(value, 30, strip_zeros=False)
 
 
+@pytest.mark.slow
 def test_committed_table_is_current_and_certified():
     text = (TABLES / "sigma-binary-mixtures.csv").read_text()
     rows = [line.split(",") for line in text.splitlines() if not line.startswith(("#", "d,"))]

@@ -79,6 +79,7 @@ def reference(d, lam):
     return root_by_quadrature(d, lam, nodes, guess=d + lam + 1.5, dps=20)
 
 
+@pytest.mark.slow
 def test_sigma_of_the_registered_law(ramp):
     value = ct.sigma(3, 1, ramp, digits=15)
     assert abs(value - reference(3, 1)) < 1e-9
@@ -86,6 +87,7 @@ def test_sigma_of_the_registered_law(ramp):
     assert ct.sigma(3, 1, "0.2", digits=15) < value < ct.sigma(3, 1, "0.6", digits=15)
 
 
+@pytest.mark.slow
 def test_cli_certifies_the_registered_law(cli, ramp):
     # in this process: the law is registered here, not in a fresh interpreter
     result = cli.call(
@@ -98,6 +100,7 @@ def test_cli_certifies_the_registered_law(cli, ramp):
     assert mpmath.mpf(lower) <= reference(3, 1) <= mpmath.mpf(upper)
 
 
+@pytest.mark.slow
 def test_table_of_the_registered_law(ramp):
     t = ct.model_table([f"d={d} lam=1 r={ramp}" for d in (2, 3)], digits=10, workers=1)
     assert t.headers == ("d", "lam", "lo", "hi", "sigma")
@@ -112,6 +115,7 @@ def test_cost_prediction_of_the_registered_law(ramp):
     assert 0 < seconds < 600
 
 
+@pytest.mark.slow
 def test_cascade_scene_of_the_registered_law(ramp):
     from cascade_theory.sim.run import simulate
     from cascade_theory.sim.scene import scene_from_dict
@@ -124,5 +128,6 @@ def test_cascade_scene_of_the_registered_law(ramp):
     assert lo <= float(reference(3, 1)) <= hi
 
 
+@pytest.mark.slow
 def test_the_registered_law_passes_the_battery(ramp):
     battery(ct.parse_model(f"d=3 lam=1 r={ramp}"))

@@ -111,6 +111,7 @@ def test_g_against_qpochhammer(s):
         assert mpmath.almosteq(g(s, 1, digits=25), ref, rel_eps=1e-23)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("lam", [Fraction(1), Fraction(1, 2)])
 def test_h_zero_is_the_normalisation(lam):
     # int_0^oo phi dy = 1/(b - 1): integrate Eq. (phix-eq) in y; quadrature of phi
@@ -125,6 +126,7 @@ def test_h_zero_is_the_normalisation(lam):
         assert abs(h("1e-20", lam, digits=20) - 1 / (exact_b - 1)) < 1e-18
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("s", "lam"), [(Fraction(1, 2), Fraction(1)), (3, Fraction(1, 2))])
 def test_h_is_the_laplace_transform_of_phi(s, lam):
     with mpmath.workdps(15):
@@ -158,6 +160,7 @@ def test_residues_of_h_are_a_n(n, lam):
 
 
 # -- phi, 1 - phi, dphi --------------------------------------------------------------
+@pytest.mark.slow
 @given(st.integers(-60, 6), st.sampled_from(LAMS))
 @example(-60, Fraction(1))
 @example(6, Fraction(1))
@@ -185,6 +188,7 @@ def test_one_minus_phi_at_two_to_minus_100():
         assert abs(low - high) <= high * mpmath.mpf(10) ** -15
 
 
+@pytest.mark.slow
 @given(st.integers(-120, -5), st.sampled_from(LAMS))
 @example(-120, Fraction(1))
 def test_working_precision_follows_the_cancellation(k, lam):
@@ -205,6 +209,7 @@ def test_large_x_no_underflow():
         assert abs(phi(10**4, "0.5", digits=15) / ref - 1) < 1e-14
 
 
+@pytest.mark.slow
 def test_small_lam():
     # lam = 0.01: terms ~ 1e103; the functional equation still holds
     lam = Fraction(1, 100)

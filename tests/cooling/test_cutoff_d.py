@@ -119,6 +119,7 @@ def test_residual_has_power():
     assert abs(cd.residual_d(sol, "0.7")[0]) < 1e-12
 
 
+@pytest.mark.slow
 def test_solution_of_other_r_fails_the_equation():
     # the r = 0 solution checked against the equation of r = 0.1 (same grid otherwise)
     sol = cd.solve_cutoff_d(1, 3, 0)

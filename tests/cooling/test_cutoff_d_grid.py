@@ -86,6 +86,7 @@ def test_grid_residual_normalisation_and_monotone(lam, r, d, u):
         assert 0 < sol.psi(y * 1.01) < sol.psi(y)
 
 
+@pytest.mark.slow
 def test_grid_profile_is_monotone_on_a_dense_x_grid():
     # phi_d decreasing and 1 - phi_d increasing on 200 points, 3D lam = 1/2, r = 9/10
     sol = cd.solve_cutoff_d("1/2", 3, "9/10")

@@ -74,6 +74,7 @@ def mixture_explorer():
     return MixtureExplorer(3, 1, 0.5, mass_ratio=10, x1=0.5, n=7)
 
 
+@pytest.mark.slow
 def test_mixture_view_curves_are_the_mixture_sigma(mixture_explorer):
     from cascade_theory.collision.species import SpeciesMixture
 
