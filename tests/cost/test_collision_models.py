@@ -126,6 +126,7 @@ def test_every_family_fit_is_within_a_factor_2_of_its_stored_measurements():
                 assert 0.5 <= ratio <= 2.0, (path, kind, size, digits, ratio)
 
 
+@pytest.mark.slow
 @pytest.mark.machine
 def test_the_stored_fits_are_what_fitting_the_stored_rows_gives():
     data = stored()
@@ -210,6 +211,7 @@ def test_a_model_table_is_refused_before_any_work(cli):
     assert_refused(out, "a table of random-restitution", "(2 points)")
 
 
+@pytest.mark.slow
 def test_phi_in_d_greater_than_1_is_refused_before_the_solve(cli):
     # one cold solve of cutoff_d: seconds; it ran 7 s under --max-seconds 1
     out = cli.run(
@@ -222,6 +224,7 @@ def test_phi_in_d_greater_than_1_is_refused_before_the_solve(cli):
     assert_refused(out, "2 solves of cutoff_d")
 
 
+@pytest.mark.slow
 def test_phi_in_d_greater_than_1_checks_its_parameters_before_predicting(cli):
     out = cli.run("phi", "--d", "5", "--lam", "1", "--x", "1", "--max-seconds", "0.01")
     assert out.returncode == 2 and "Traceback" not in out.stderr

@@ -103,6 +103,7 @@ def test_root_function_quadrature_matches_2f1(d, lam, r, s):
     assert abs(g_quad - g_main) < 1e-18
 
 
+@pytest.mark.slow
 def test_root_by_quadrature_matches_sigma():
     value = sigma("2.5", "0.5", "0.3", digits=20)
     with mpmath.workdps(20):

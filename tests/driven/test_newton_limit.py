@@ -31,7 +31,10 @@ def _printed(digits: int) -> list[str]:
     return [mpmath.nstr(sigma(d, lam, r, digits=digits), digits) for d, lam, r in GRID]
 
 
-@pytest.mark.parametrize("digits", sorted(OLD_DIGITS_SHA256))
+@pytest.mark.parametrize(
+    "digits",
+    [pytest.param(n, marks=[pytest.mark.slow] * (n >= 1000)) for n in sorted(OLD_DIGITS_SHA256)],
+)
 def test_printed_digits_unchanged_by_arb_path(digits):
     text = "\n".join(_printed(digits))
     assert hashlib.sha256(text.encode()).hexdigest() == OLD_DIGITS_SHA256[digits]

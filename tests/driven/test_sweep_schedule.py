@@ -73,6 +73,7 @@ def test_equal_costs_keep_task_order():
     assert started == [3, 1, 2]
 
 
+@pytest.mark.slow
 def test_sigma_cost_marks_exactly_the_points_where_mpmath_evaluates_the_2f1():
     # The costly points are those whose Arb ball is rejected, so that mpmath's 2F1 runs at
     # the full 1000 digits (0.17 s a point there against 0.03-0.07 s, measured): the

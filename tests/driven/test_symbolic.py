@@ -61,6 +61,7 @@ def test_qualifications_the_paper_omits():
     assert "p > 0" in prove("ms-mixed-sign").qualification
 
 
+@pytest.mark.slow
 def test_derived_exponents_and_limits():
     assert "sigma = lambda + 2" in prove("sigma-1d-derivation").shown
     assert "V_0*exp(-c*t)" in prove("haff-law").shown

@@ -137,6 +137,7 @@ def test_cli_table_refuses_before_work(cli, tmp_path):
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_cli_table_interrupt_is_clean(cli, tmp_path):
     out = tmp_path / "big.csv"
     proc = cli.popen(
@@ -164,6 +165,7 @@ def test_cli_table_interrupt_is_clean(cli, tmp_path):
     assert list(tmp_path.iterdir()) == []  # no partial file
 
 
+@pytest.mark.slow
 def test_cli_tables_check(cli):
     res = cli.run("tables", "--workers", "1", cwd=ROOT)
     assert res.returncode == 0, res.stderr
