@@ -123,9 +123,21 @@ def ledger():
     return claims
 
 
+# Doctests in the package that take over about 3 s (measured, fast-tier run): the full
+# suite runs them, the fast tier leaves them out (a docstring cannot carry a marker).
+SLOW_DOCTESTS = {
+    "cascade_theory.cost.bench.bench_cost",
+    "cascade_theory.cost.bench.bench_sim",
+    "cascade_theory.cost.bench.bench_sweep",
+    "cascade_theory.cooling.cutoff_d.log_slope",
+    "cascade_theory.cooling.cutoff_d.phi_d",
+    "cascade_theory.collision.restitution.ViscoelasticModel",
+}
+
+
 @pytest.hookimpl(tryfirst=True)  # before `-m` deselects: the ledger's tests count as slow
 def pytest_collection_modifyitems(config, items):
-    """Mark the ledger's tests slow; keep shared fixtures computed once under pytest-xdist.
+    """Mark the ledger's tests and the slow doctests slow; keep shared fixtures computed once.
 
     Every test that uses the session's ``ledger`` (which checks every claim, tens of
     seconds) is marked ``slow``, so the fast tier (``-m "not slow"``) leaves it out. Under
@@ -135,6 +147,8 @@ def pytest_collection_modifyitems(config, items):
     """
     xdist = config.pluginmanager.hasplugin("xdist")
     for item in items:
+        if isinstance(item, pytest.DoctestItem) and item.name in SLOW_DOCTESTS:
+            item.add_marker(pytest.mark.slow)
         defs = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
         # the suite's own fixtures (pytest's and plugins' have an empty baseid)
         scopes = {name: fd[-1].scope for name, fd in defs.items() if fd and fd[-1].baseid}
