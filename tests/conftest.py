@@ -123,8 +123,8 @@ def ledger():
     return claims
 
 
-# Doctests in the package that take over about 3 s (measured, fast-tier run): the full
-# suite runs them, the fast tier leaves them out (a docstring cannot carry a marker).
+# Doctests (the package's, docs/tutorial.md) that took over about 3 s in a fast-tier run:
+# the full suite runs them, the fast tier leaves them out (a docstring has no marker).
 SLOW_DOCTESTS = {
     "cascade_theory.cost.bench.bench_cost",
     "cascade_theory.cost.bench.bench_sim",
@@ -132,6 +132,14 @@ SLOW_DOCTESTS = {
     "cascade_theory.cooling.cutoff_d.log_slope",
     "cascade_theory.cooling.cutoff_d.phi_d",
     "cascade_theory.collision.restitution.ViscoelasticModel",
+    "cascade_theory.outputs.plots_cooling.plot_phi_d_vs_phi1",
+    "cascade_theory.sim.cascade.local_slopes",
+    "cascade_theory.sim.hcs.run",
+    "cascade_theory.sim.report.plot_result",
+    "cascade_theory.sim.report.write_result",
+    "cascade_theory.sim.run.sigma_theory",
+    "cascade_theory.sim.run.simulate_ensemble",
+    "tutorial.md",  # docs/tutorial.md, a physicist's session run as one doctest
 }
 
 

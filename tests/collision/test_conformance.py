@@ -33,14 +33,22 @@ def test_every_registered_law_has_a_model_here():
         assert name in spelled, f"the law {name} is registered but not in the battery"
 
 
-# the quadratures over a continuous law of r take seconds each: the full suite runs them,
-# the fast tier (-m "not slow") leaves them out
+# the quadratures over a continuous law of r (and a cascade run with r(v)) take seconds:
+# the full suite runs them, the fast tier (-m "not slow") leaves them out
 SLOW = {
     ("uniform", "root function vs quadrature"),
     ("uniform", "sigma inside the bounds"),
     ("uniform", "enclosure and certified digits"),
     ("uniform", "engines"),
     ("uniform to r = 1", "root function vs quadrature"),
+    ("uniform to r = 1", "sigma inside the bounds"),
+    ("uniform to r = 1", "enclosure and certified digits"),
+    ("uniform to r = 1", "engines"),
+    ("beta", "root function vs quadrature"),
+    ("beta", "sigma inside the bounds"),
+    ("beta", "enclosure and certified digits"),
+    ("beta", "engines"),
+    ("viscoelastic", "engines"),
 }
 CASES = [
     pytest.param(

@@ -239,6 +239,7 @@ def test_a_viscoelastic_r_gives_its_own_error_not_a_budget_refusal(cli):
     assert "no exponent" in out.stderr and "predicted to take" not in out.stderr
 
 
+@pytest.mark.slow
 def test_phi_json_away_from_the_paper_series_has_its_prediction_and_time(cli):
     # d = 1, r = 1/2 takes the cutoff_d path of d > 1 (the cheapest solve, about 2 s)
     out = cli.run("phi", "--d", "1", "--r", "0.5", "--lam", "1", "--x", "0.5,1", "--json")
