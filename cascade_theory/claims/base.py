@@ -1,7 +1,7 @@
 """The ledger's types and registries: statuses, verdicts, claims, rules and checks.
 
 A *rule* is a named function that turns computed quantities into a status;
-every rule declares the statuses it can return (``tests/test_claims_rules.py``
+every rule declares the statuses it can return (``tests/claims/test_rules.py``
 drives each rule to each of them on synthetic inputs).  A *check* is a
 function of no arguments that computes a claim; it is registered with
 :func:`claim` under its identifier and the paper's section.  The status of a

@@ -1,7 +1,7 @@
 """Ledger entries for the symbolic suite (:mod:`cascade_theory.driven.symbolic`), by section.
 
 Each section module registers the derivations of its section with
-:func:`register_derivations`; ``tests/test_claims.py`` checks that every
+:func:`register_derivations`; ``tests/claims/test_ledger.py`` checks that every
 derivation of the suite is registered once, in the section it reports.
 """
 

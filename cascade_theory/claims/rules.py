@@ -2,7 +2,7 @@
 
 Every claim's status comes from one or more of these functions (combined with
 :func:`~cascade_theory.claims.base.weakest`), never from a literal.  Each rule
-declares the statuses it can return; ``tests/test_claims_rules.py`` reaches
+declares the statuses it can return; ``tests/claims/test_rules.py`` reaches
 every one of them on synthetic inputs.
 """
 

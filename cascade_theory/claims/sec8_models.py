@@ -7,7 +7,7 @@ viscoelastic collision rules".  The models of :mod:`cascade_theory.collision`
 make both statements checkable.  The ledger stays fast: it recomputes sigma at
 15 digits and the proved bounds ``d + 1 + lam <= sigma <= d + 2 + lam``
 (docs/models.md) and compares with the cascade runs recorded by
-``tests/test_model_cascade.py`` (seed 1; the table of docs/models.md), which
+``tests/sim/test_cascade_models.py`` (seed 1; the table of docs/models.md), which
 the test suite reruns.
 """
 
@@ -29,7 +29,7 @@ _GENERALIZED = (
 )
 _VISCOELASTIC = "the cascade dynamics should extend to viscoelastic collision rules"
 
-# Cascade runs of tests/test_model_cascade.py (50000 lines, 10 batches, seed 1), as tabulated in
+# Cascade runs of tests/sim/test_cascade_models.py (50000 lines, 10 batches, seed 1), as tabulated in
 # docs/models.md: (label, estimate, 95% interval); the test suite reruns them.
 _CASCADE_RUNS = (
     ("uniform r on [0, 0.8], d = 3, lam = 1", 5.3938, (5.3763, 5.4112)),
@@ -40,7 +40,7 @@ _CASCADE_RUNS = (
 
 # Scene cascade-3d-viscoelastic (200000 lines, 20 batches, seed 1), law r = 1 - C1 g_n^(1/5):
 # (window centre v, local slope, its standard error, adiabatic guess sigma(3, 1, r(v mu^(1/2)))),
-# reproduced by tests/test_viscoelastic_cascade.py.
+# reproduced by tests/sim/test_viscoelastic_cascade.py.
 _VISCOELASTIC_LAW = ("0.9", "0")
 VISCOELASTIC_RUN = (
     ("3.16e-09", 5.9706, 0.0034, 5.9667),
@@ -125,7 +125,7 @@ def _generalized() -> Claim:
         verdict,
         "sigma(model, digits=15) for random restitution, an impact-angle law, a soft potential, "
         "a finite law of r and a binary mixture; the proved bounds; the recorded cascade runs "
-        "of tests/test_model_cascade.py (species: tests/test_model_species.py)",
+        "of tests/sim/test_cascade_models.py (species: tests/collision/test_species.py)",
         "Each generalization has a root sigma of its own Eq. (root) inside the paper's bounds, "
         "and the cascade simulation of the same model measures it; mixtures share one sigma "
         "across species (docs/models.md).",
@@ -172,7 +172,7 @@ def _viscoelastic() -> Claim:
         verdict,
         "the cascade engine with ViscoelasticModel (sample_stretches_at, g_n = v mu^(1/2)); "
         "sigma(ViscoelasticModel.local_model(v)) recomputed at three windows; the run is "
-        "reproduced by tests/test_viscoelastic_cascade.py",
+        "reproduced by tests/sim/test_viscoelastic_cascade.py",
         "The cascade carries the viscoelastic law: the tail is a slowly bending power law whose "
         "local slope stays inside [d + 1 + lam, d + 2 + lam] and follows the adiabatic guess, "
         "closely where r(v) is near 1 (slow collisions) and lagging it as r(v) falls: the "

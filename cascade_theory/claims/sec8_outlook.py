@@ -8,7 +8,7 @@ the statement point by point on its verified solutions for 2D and 3D hard
 spheres (``lam = 1``, ``r = 0``): the V(t) law, the large-x form, the small-x form.
 The freely cooling cascade (scenes ``cooling-cascade-{2d,3d}-*``) is the
 simulation evidence: its recorded runs (:data:`COOLING_RUNS`, reproduced by
-``tests/test_cooling_cascade_d.py``) enter the V(t) claim and the shape of phi.
+``tests/sim/test_cooling_cascade.py``) enter the V(t) claim and the shape of phi.
 
 The homogeneous cooling state and the crossover to it rest on the gas DSMC of
 :mod:`cascade_theory.sim.hcs` and :mod:`cascade_theory.sim.crossover`, stored in
@@ -94,7 +94,7 @@ def _haff() -> Claim:
             ]
         ),
         "cutoff_d: Chebyshev collocation, residual at 20 points and a second resolution; "
-        "the recorded cooling-cascade runs (tests/test_cooling_cascade_d.py)",
+        "the recorded cooling-cascade runs (tests/sim/test_cooling_cascade.py)",
         "The normalisation of V is lam c / <mu^(lam/2)> = 2^-lam (docs/cooling.md); "
         "in 1D, r = 0 it is the paper's c = 2^-lam / lam. The simulated cascade follows "
         "V^-lam = c lam (t + t0) with that c within 1% in d = 2, 3 (t0 absorbs the source).",
@@ -138,7 +138,7 @@ def _large_x() -> Claim:
             ]
         ),
         "cutoff_d.measure_asymptotics against the derived grazing-impact prefactor; the "
-        "recorded cooling-cascade runs (tests/test_cooling_cascade_d.py)",
+        "recorded cooling-cascade runs (tests/sim/test_cooling_cascade.py)",
         "The leading exp(-C x^lam) survives in d > 1, but grazing impacts (beta -> 1) add a "
         "power-law prefactor x^a (for lam < 1 a stretched correction) that 1D does not have. "
         "Checked two ways (the derivation in docs/cooling.md and the numerical solution). "

@@ -1,6 +1,6 @@
 """The freely cooling cut-off in any dimension: the scaling function phi_d and its asymptotics.
 
-Derivation (checked with sympy in ``tests/test_cutoff_d.py``).  Eq. (lbe) with
+Derivation (checked with sympy in ``tests/cooling/test_cutoff_d.py``).  Eq. (lbe) with
 ``f(v, t) = v^-sigma phi(v/V(t))``, ``sigma`` the stationary root (Eq. (root)),
 ``s = sigma - d - lam``, ``x = v/V`` and Haff's law ``V'/V = -c V^lam``
 (Eq. (Vhaff)) gives
