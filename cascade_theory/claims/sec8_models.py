@@ -29,8 +29,8 @@ _GENERALIZED = (
 )
 _VISCOELASTIC = "the cascade dynamics should extend to viscoelastic collision rules"
 
-# Cascade runs of tests/sim/test_cascade_models.py (50000 lines, 10 batches, seed 1), as tabulated in
-# docs/models.md: (label, estimate, 95% interval); the test suite reruns them.
+# Cascade runs of tests/sim/test_cascade_models.py (50000 lines, 10 batches, seed 1), as
+# tabulated in docs/models.md: (label, estimate, 95% interval); the test suite reruns them.
 _CASCADE_RUNS = (
     ("uniform r on [0, 0.8], d = 3, lam = 1", 5.3938, (5.3763, 5.4112)),
     ("angle law mu^2, d = 3, lam = 1, r = 0", 5.1395, (5.1251, 5.1539)),
