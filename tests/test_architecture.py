@@ -187,6 +187,10 @@ model and its benchmarks on what they time; the command line on everything."""
 DISPLAY_HOOKS = {"_repr_html_", "_repr_latex_", "_repr_png_", "to_pandas"}
 """Jupyter's display protocol: an object of a lower folder may render itself through the
 outputs (cascade_theory.outputs.notebook), lazily, inside these methods only."""
+COST_SERVICE = "cascade_theory.cost.prediction"
+"""Every door asks the cost model before any work (``--max-seconds``, ``method="auto"``, a
+result's ``predicted_seconds``): a lower folder may ask it, lazily, inside a function (the
+cost model imports the routines it times lazily too, so no module-level circle forms)."""
 
 
 def layer(module: str) -> str | None:
@@ -230,6 +234,8 @@ def layer_violations(rows) -> list[str]:
             continue
         if b == "outputs" and function in DISPLAY_HOOKS:
             continue
+        if target == COST_SERVICE and function is not None:
+            continue
         bad.append(f"{importer} ({a}) imports {target} ({b}) in {function or 'the module'}")
     return bad
 
@@ -246,7 +252,12 @@ def test_the_layer_rule_has_power():
         ("cascade_theory.driven.exponent", "cascade_theory.outputs.notebook", "sigma"),
         ("cascade_theory.sim.run", "cascade_theory.driven.exponent", None),
     ]
-    assert len(layer_violations(rows)) == 2
+    rows += [
+        ("cascade_theory.cooling.method", "cascade_theory.cost.prediction", "phi_method"),
+        ("cascade_theory.cooling.method", "cascade_theory.cost.prediction", None),
+        ("cascade_theory.cooling.method", "cascade_theory.cost.bench", "phi_method"),
+    ]
+    assert len(layer_violations(rows)) == 4
     assert sum(1 for row in located_imports() if layer(row[0]) == "cli") > 10
 
 

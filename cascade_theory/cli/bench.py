@@ -65,6 +65,7 @@ def print_bench(rep) -> None:
         SimError,
         SweepTiming,
         sweep_cells,
+        worst_cost_check,
     )
     from ..outputs import terminal as t
 
@@ -108,4 +109,4 @@ def print_bench(rep) -> None:
         [t.bench_cost_cells(r) for r in checks],
     )
     if checks:
-        out.print(t.bench_worst_cost_line(checks))
+        out.print(t.bench_worst_cost_line(checks, worst_cost_check(checks)))

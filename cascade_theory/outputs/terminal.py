@@ -131,11 +131,8 @@ def bench_cost_cells(r) -> tuple:
     )  # fmt: skip
 
 
-def bench_worst_cost_line(checks: Sequence) -> str:
-    """The count within a factor of 2 and the worst ratio predicted/measured of bench cost."""
-    from ..cost.bench import worst_cost_check
-
-    w = worst_cost_check(checks)
+def bench_worst_cost_line(checks: Sequence, w) -> str:
+    """The count within a factor of 2 and the worst row ``w`` (predicted/measured) of bench cost."""
     inside = sum(r.within_factor_2 for r in checks)
     return (
         f"cost model: {inside} of {len(checks)} rows within a factor of 2; worst "
