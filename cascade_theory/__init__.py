@@ -47,6 +47,7 @@ from .driven.exponent import (
     sigma_species_certified,
 )
 from .driven.result import SigmaResult, sigma_result
+from .outputs.explore_html import explore_html
 from .outputs.table_result import TableResult, table_result
 from .outputs.tables import model_table, sigma_table
 
@@ -71,6 +72,7 @@ __all__ = [
     "VerificationError",
     "a_n",
     "dphi",
+    "explore_html",
     "g",
     "h",
     "model_table",

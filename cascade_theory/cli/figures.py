@@ -97,10 +97,20 @@ def _plot_simulation(result_path: str, out: Path) -> list[Path]:
 
 def args_explore(p: argparse.ArgumentParser) -> None:
     """The options of ``explore``."""
-    p.add_argument("--d", default="3", help="initial d (1 to 10)")
+    p.add_argument(
+        "--d",
+        default=None,
+        help="initial d (1 to 10, default 3); with --html: the page's d (default 1,2,3)",
+    )
     p.add_argument("--lam", default="1", help="initial lam (0 to 1); " + LAM_HELP)
     p.add_argument("--r", default="0.5", help="initial r (0 to 0.999)")
     p.add_argument("--save", default=None, help="render headless to this file (png, pdf, svg)")
+    p.add_argument(
+        "--html",
+        default=None,
+        help="write the explorer as one self-contained HTML page (needs the [web] extra)",
+    )
+    p.add_argument("--workers", default=None, help="with --html: processes for the nodes")
     p.add_argument(
         "--mixture",
         action="store_true",
@@ -127,6 +137,8 @@ def cmd_explore(args: argparse.Namespace) -> int:
     """``explore``: open the explorer window, or ``--save`` it to a file."""
     from ..outputs.explore import Explorer, MixtureExplorer
 
+    if args.html is not None:
+        return _explore_html(args)
     save = figure_path(args.save, "save") if args.save else None
     if save is None and not _has_display():
         raise UsageError(
@@ -135,13 +147,32 @@ def cmd_explore(args: argparse.Namespace) -> int:
         )
     if args.mixture:
         explorer = MixtureExplorer(
-            args.d, args.lam, args.r, mass_ratio=args.mass_ratio, x1=args.x1,
+            args.d or 3, args.lam, args.r, mass_ratio=args.mass_ratio, x1=args.x1,
             interactive=save is None,
         )  # fmt: skip
     else:
-        explorer = Explorer(args.d, args.lam, args.r, interactive=save is None)
+        explorer = Explorer(args.d or 3, args.lam, args.r, interactive=save is None)
     if save is not None:
         print(explorer.save(save))
     else:  # pragma: no cover - needs a display
         explorer.show()
+    return 0
+
+
+def _explore_html(args: argparse.Namespace) -> int:
+    """``explore --html FILE``: the self-contained page (exit 2 without the [web] extra)."""
+    from ..outputs.explore_html import WEB_EXTRA, explore_html
+    from .common import out_path, workers_arg
+
+    if args.save is not None or args.mixture:
+        raise UsageError("cascade-theory: error: --html does not combine with --save or --mixture")
+    if not args.html.endswith((".html", ".htm")):
+        raise ParameterError("html", args.html, "a file ending in .html or .htm")
+    try:
+        import bokeh  # noqa: F401
+    except ModuleNotFoundError:
+        raise UsageError(f"cascade-theory: error: {WEB_EXTRA}") from None
+    out = out_path(args.html, "html")
+    ds = items(args.d) if args.d is not None else ["1", "2", "3"]
+    print(explore_html(out, ds, lam=args.lam, r=args.r, workers=workers_arg(args.workers)))
     return 0

@@ -4,6 +4,7 @@
 * :mod:`.plots`, :mod:`.plots_cooling`: the figures of docs/ and of papers;
 * :mod:`.notebook`: Jupyter displays and DataFrames (pure functions of the objects);
 * :mod:`.explore`, :mod:`.explore_widgets`: the interactive bounds explorer;
+* :mod:`.explore_html`: the explorer as one self-contained HTML page (Bokeh, the ``[web]`` extra);
 * :mod:`.apidoc`: docs/api.md, generated from the docstrings.
 """
 

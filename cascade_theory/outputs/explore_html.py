@@ -352,7 +352,8 @@ def _controls(nodes: ExploreNodes, d, lam, r):
     return (
         Select(title="d", value=start, options=labels, name="d_select", width=120),
         Slider(title="lam", start=0, end=1, step=0.01, value=lam0, name="lam_slider", width=300),
-        Slider(title="r", start=0, end=r_max, step=0.001, value=r0, name="r_slider", width=300),
+        Slider(title="r", start=0, end=r_max, step=0.001, value=r0, name="r_slider", width=300,
+               format="0[.]000"),
         Div(text="", name="readout", width=1000),
     )
 
@@ -361,7 +362,8 @@ def _figures(sources: dict):
     """sigma(r) in its band with the quasi-elastic line, and M_1, M_2, M_s against mu."""
     from bokeh.plotting import figure
 
-    fig = figure(width=560, height=420, x_range=(0, 1), title="sigma(r) in its Sec. V band",
+    fig = figure(width=560, height=420, x_range=(0, 1), y_range=(1.9, 13.1),
+                 title="sigma(r) in its Sec. V band",
                  x_axis_label="r", y_axis_label="sigma", name="sigma_figure")  # fmt: skip
     fig.varea("x", "lower", "upper", source=sources["band"], alpha=0.15, color="#1f77b4",
               legend_label="d + 1 + lam <= sigma <= d + 2 + lam", name="band")  # fmt: skip
@@ -369,8 +371,9 @@ def _figures(sources: dict):
     fig.line("x", "q", source=sources["curve"], line_dash="dashed", color="#ff7f0e",
              legend_label="d + 2 + lam - kappa (1 - r)")  # fmt: skip
     fig.scatter("x", "y", source=sources["point"], size=9, color="black")
-    fig.legend.location = "top_left"
-    ms = figure(width=440, height=420, x_range=(0, 1), title="M_s(mu) = alpha^s + beta^s - 1",
+    fig.legend.location = "bottom_right"
+    ms = figure(width=440, height=420, x_range=(0, 1), y_range=(-0.55, 0.45),
+                title="M_s(mu) = alpha^s + beta^s - 1",
                 x_axis_label="mu", name="ms_figure")  # fmt: skip
     for key, color, label in (("m1", "#2ca02c", "M_1 >= 0"), ("m2", "#9467bd", "M_2 <= 0"),
                               ("ms", "#d62728", "M_s, s = sigma - d - lam")):  # fmt: skip
