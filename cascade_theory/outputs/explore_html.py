@@ -366,7 +366,7 @@ def _figures(sources: dict):
                  title="sigma(r) in its Sec. V band",
                  x_axis_label="r", y_axis_label="sigma", name="sigma_figure")  # fmt: skip
     fig.varea("x", "lower", "upper", source=sources["band"], alpha=0.15, color="#1f77b4",
-              legend_label="d + 1 + lam <= sigma <= d + 2 + lam", name="band")  # fmt: skip
+              legend_label="d + 1 + lam <= sigma <= d + 2 + lam", name="band_area")  # fmt: skip
     fig.line("x", "y", source=sources["curve"], line_width=2, legend_label="sigma(r)")
     fig.line("x", "q", source=sources["curve"], line_dash="dashed", color="#ff7f0e",
              legend_label="d + 2 + lam - kappa (1 - r)")  # fmt: skip
