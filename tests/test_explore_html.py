@@ -81,7 +81,7 @@ def test_the_page_loads_nothing_from_the_network(small):
     parser = parse(small)
     external = [x for x in parser.links if re.match(r"\s*(https?:)?//", x[2], re.I)]
     assert external == []
-    assert "<script type=\"text/javascript\" src=" not in small.read_text(encoding="utf-8")
+    assert '<script type="text/javascript" src=' not in small.read_text(encoding="utf-8")
     assert small.stat().st_size < 4_000_000  # a few MB at most
 
 

@@ -39,16 +39,22 @@ def browser(tmp_path_factory):
 
     options = webdriver.ChromeOptions()
     options.binary_location = str(CHROMIUM)
-    for arg in ("--headless=new", "--no-sandbox", "--disable-gpu", "--window-size=1100,760",
-                "--host-resolver-rules=MAP * ~NOTFOUND", "--disable-background-networking"):
-        options.add_argument(arg)  # fmt: skip
+    for arg in (
+        "--headless=new",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--window-size=1100,760",
+        "--host-resolver-rules=MAP * ~NOTFOUND",
+        "--disable-background-networking",
+    ):
+        options.add_argument(arg)
     options.set_capability("goog:loggingPrefs", {"performance": "ALL"})
     page = ct.explore_html(tmp_path_factory.mktemp("b") / "explore.html", [1, 2, 3, 4], r="0.9")
     driver = webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=options)
     try:
         driver.get(page.as_uri())
-        wait_for(driver, "return Bokeh.documents.length > 0 && "
-                         "Bokeh.documents[0].get_model_by_name('state').data.sigma.length > 0")  # fmt: skip
+        ready = "Bokeh.documents[0].get_model_by_name('state').data.sigma.length > 0"
+        wait_for(driver, "return Bokeh.documents.length > 0 && " + ready)
         yield driver, page
     finally:
         driver.quit()
@@ -75,8 +81,10 @@ def move(driver, d, lam, r):
         "doc.get_model_by_name('r_slider').value = arguments[2];",
         d, lam, r,
     )  # fmt: skip
-    wait_for(driver, "const s = Bokeh.documents[0].get_model_by_name('state').data;"
-                     f"return s.r[0] === {r!r} && s.lam[0] === {lam!r} && s.d[0] === {float(d)!r};")  # fmt: skip
+    done = f"s.r[0] === {r!r} && s.lam[0] === {lam!r} && s.d[0] === {float(d)!r}"
+    wait_for(
+        driver, f"const s = Bokeh.documents[0].get_model_by_name('state').data; return {done};"
+    )
     return driver.execute_script(
         "const doc = Bokeh.documents[0], s = doc.get_model_by_name('state').data,"
         " b = doc.get_model_by_name('band').data;"
@@ -109,7 +117,7 @@ def test_the_readout_matches_the_toolkit_and_the_bounds_are_sec_v(browser):
 
 
 def test_no_request_leaves_the_page_and_a_screenshot(browser, tmp_path):
-    driver, page = browser
+    driver, _ = browser
     move(driver, "3", 1.0, 0.9)
     time.sleep(0.3)
     urls = []

@@ -23,6 +23,7 @@ Bokeh is an optional extra (``pip install "cascade-theory[web]"``); without it
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import time
@@ -146,7 +147,7 @@ def _spline(rs: np.ndarray, ys: np.ndarray, m2: np.ndarray, x: float) -> float:
 
 
 def interpolate_sigma(nodes: ExploreNodes, d_index: int, lam: float, r: float) -> float:
-    """sigma at ``(ds[d_index], lam, r)`` interpolated exactly as the page does.
+    """Sigma at ``(ds[d_index], lam, r)`` interpolated exactly as the page does.
 
     Examples
     --------
@@ -163,7 +164,7 @@ def interpolate_sigma(nodes: ExploreNodes, d_index: int, lam: float, r: float) -
 
 def _probes(nodes: ExploreNodes) -> list[tuple[str, int, Fraction, Fraction]]:
     """Every midpoint between nodes: in r (on lam nodes), in lam (on r nodes), cell centres."""
-    mid = lambda xs: [(a + b) / 2 for a, b in zip(xs, xs[1:], strict=False)]  # noqa: E731
+    mid = lambda xs: [(a + b) / 2 for a, b in itertools.pairwise(xs)]  # noqa: E731
     out = []
     for i in range(len(nodes.ds)):
         out += [("r", i, lam, r) for lam in nodes.lams for r in mid(nodes.rs)]
@@ -249,7 +250,7 @@ def _kappa_error(nodes: ExploreNodes) -> float:
     for d, kappas in zip(nodes.ds, nodes.kappa, strict=True):
         if kappas is None:
             continue
-        for a, b in zip(nodes.lams, nodes.lams[1:], strict=False):
+        for a, b in itertools.pairwise(nodes.lams):
             lam = (a + b) / 2
             first, w = lagrange_weights(nodes.lams, float(lam))
             value = sum(wj * kappas[first + j] for j, wj in enumerate(w))
@@ -308,7 +309,8 @@ const spline = (x) => { let k = 0;  // the not-a-knot cubic spline in r
     + (y[k] / h - m[k] * h / 6) * A + (y[k + 1] / h - m[k + 1] * h / 6) * B; };
 const xs = [], ys = [], qs = [];
 let kappa = null;
-if (D.kappa[i] !== null) { kappa = 0; for (let j = 0; j < 4; j++) kappa += w[j] * D.kappa[i][f + j]; }
+if (D.kappa[i] !== null) {
+  kappa = 0; for (let j = 0; j < 4; j++) kappa += w[j] * D.kappa[i][f + j]; }
 for (let k = 0; k <= 400; k++) { const x = R[n - 1] * k / 400; xs.push(x); ys.push(spline(x));
   qs.push(kappa === null ? NaN : d + 2 + lam - kappa * (1 - x)); }
 curve.data = {x: xs, y: ys, q: qs};
@@ -319,7 +321,8 @@ fig.y_range.start = lo - 0.1; fig.y_range.end = hi + 0.1;
 const p = (1 - r) / 2, mus = [], M1 = [], M2 = [], Ms = [];
 for (let k = 0; k <= 200; k++) { const mu = k / 200;
   const al = (1 - p) * Math.sqrt(mu), be = Math.sqrt((1 - mu) + p * p * mu);  // Eq. (sp)
-  mus.push(mu); M1.push(al + be - 1); M2.push(al * al + be * be - 1); Ms.push(al ** s + be ** s - 1); }
+  mus.push(mu); M1.push(al + be - 1); M2.push(al * al + be * be - 1);
+  Ms.push(al ** s + be ** s - 1); }
 ms.data = {mu: mus, m1: M1, m2: M2, ms: Ms};
 let cross = null;
 for (let k = 1; k < 200; k++) if (Ms[k] > 0 && Ms[k + 1] <= 0) { cross = mus[k]; break; }
@@ -352,8 +355,16 @@ def _controls(nodes: ExploreNodes, d, lam, r):
     return (
         Select(title="d", value=start, options=labels, name="d_select", width=120),
         Slider(title="lam", start=0, end=1, step=0.01, value=lam0, name="lam_slider", width=300),
-        Slider(title="r", start=0, end=r_max, step=0.001, value=r0, name="r_slider", width=300,
-               format="0[.]000"),
+        Slider(
+            title="r",
+            start=0,
+            end=r_max,
+            step=0.001,
+            value=r0,
+            name="r_slider",
+            width=300,
+            format="0[.]000",
+        ),
         Div(text="", name="readout", width=1000),
     )
 
