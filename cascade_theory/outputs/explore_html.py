@@ -58,8 +58,8 @@ def r_grid(n: int, r_max: float = R_RANGE[1]) -> list[Fraction]:
 
     Examples
     --------
-    >>> [str(x) for x in r_grid(3, 0.999)]
-    ['0', '999/2000', '999/1000']
+    >>> [float(x) for x in r_grid(5, 0.999)]
+    [0.0, 0.146300553, 0.4995, 0.852699447, 0.999]
     """
     if n < 4:
         raise ParameterError("n_r", n, "an integer >= 4")
@@ -73,8 +73,8 @@ def lagrange_weights(nodes, x: float) -> tuple[int, list[float]]:
 
     Examples
     --------
-    >>> lagrange_weights([0, 0.25, 0.5, 0.75, 1], 0.5)
-    (1, [0.0, 1.0, 0.0, 0.0])
+    >>> lagrange_weights([0, 0.25, 0.5, 0.75, 1], 0.375)  # the midpoint of 0.25 and 0.5
+    (0, [-0.0625, 0.5625, 0.5625, -0.0625])
     """
     xs = [float(v) for v in nodes]
     i = 0
@@ -209,7 +209,7 @@ def explore_nodes(ds, *, n_r: int = 41, n_lam: int = 9, workers: int | None = No
     Examples
     --------
     >>> nodes = explore_nodes([1], n_r=5, n_lam=4, workers=1)  # d = 1: sigma = 2 + lam
-    >>> nodes.sigma[0, 3, 0], nodes.max_error < 1e-12
+    >>> float(nodes.sigma[0, 3, 0]), nodes.max_error < 1e-12
     (3.0, True)
     """
     start = time.perf_counter()
