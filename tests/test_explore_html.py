@@ -175,3 +175,10 @@ def test_the_stated_error_is_honest_at_fresh_points(page):
         exact = float(ct.sigma(data["d_labels"][i], repr(lam), repr(r), digits=15))
         worst = max(worst, abs(mine - exact))
     assert worst <= stated
+
+
+def test_a_grid_too_coarse_for_the_readout_is_refused(tmp_path):
+    out = tmp_path / "coarse.html"
+    with pytest.raises(ct.ParameterError, match=r"the measured error there is .*5 decimals"):
+        ct.explore_html(out, [2], n_r=6, n_lam=4, workers=1)
+    assert not out.exists()

@@ -487,9 +487,11 @@ def explore_html(path, ds=(1, 2, 3), *, d=None, lam=1, r="0.5", n_r: int = 41,
     nodes = explore_nodes(ds, n_r=n_r, n_lam=n_lam, workers=workers)
     tolerance = 0.5 * 10.0**-READOUT_DECIMALS
     if not nodes.max_error < tolerance:
+        worst = max(nodes.errors["by_d"], key=nodes.errors["by_d"].get)
         raise ParameterError(
-            "n_r", n_r, f"a grid whose measured error is below {tolerance:g}",
-            f"its largest error is {nodes.max_error:.2e}: more nodes (n_r, n_lam)",
+            "d", worst, f"d where {n_r} r nodes interpolate to below {tolerance:g}",
+            f"the measured error there is {nodes.max_error:.2e}, more than the readout's "
+            f"{READOUT_DECIMALS} decimals allow; from Python, explore_html(..., n_r={2 * n_r - 1})",
         )  # fmt: skip
     path = Path(path)
     write_atomic(path, _html(nodes, d, lam, r))
