@@ -94,10 +94,26 @@ def move(driver, d, lam, r):
     )
 
 
-def stated_error(page):
+def page_data(page):
     text = page.read_text(encoding="utf-8")
     block = re.search(r'id="cascade-theory-explore-data">(.*?)</script>', text, re.S).group(1)
-    return json.loads(block)["max_interpolation_error"]
+    return json.loads(block)
+
+
+def stated_error(page):
+    return page_data(page)["max_interpolation_error"]
+
+
+def python_value(page, d, lam, r):
+    """The module's Python evaluation of the page's interpolation (the page's JS must agree)."""
+    import numpy as np
+
+    from cascade_theory.outputs.explore_html import ExploreNodes, interpolate_sigma
+
+    data = page_data(page)
+    nodes = ExploreNodes(data["ds"], data["lams"], data["rs"], np.array(data["sigma"]),
+                         np.array(data["m2"]), data["kappa"])  # fmt: skip
+    return interpolate_sigma(nodes, data["d_labels"].index(d), lam, r)
 
 
 def test_the_readout_matches_the_toolkit_and_the_bounds_are_sec_v(browser):
@@ -107,6 +123,7 @@ def test_the_readout_matches_the_toolkit_and_the_bounds_are_sec_v(browser):
         got = move(driver, d, lam, r)
         want = float(ct.sigma(d, repr(lam), repr(r), digits=15))
         assert abs(got["state"]["sigma"] - want) <= err, (d, lam, r)
+        assert got["state"]["sigma"] == pytest.approx(python_value(page, d, lam, r), abs=1e-12)
         shown = float(re.search(r"\) = ([0-9.]+)</b>", got["readout"]).group(1))
         assert abs(shown - want) <= err + 0.5e-5  # shown to 5 decimals
         lo, hi = float(d) + 1 + lam, float(d) + 2 + lam
