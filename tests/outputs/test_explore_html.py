@@ -9,7 +9,6 @@ module's own evaluation; the bounds of Sec. V typed as ``d + 1 + lam`` and ``d +
 import json
 import random
 import re
-import subprocess
 import sys
 from html.parser import HTMLParser
 from pathlib import Path
@@ -21,7 +20,7 @@ import cascade_theory as ct
 
 pytest.importorskip("bokeh")
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 class Resources(HTMLParser):
@@ -95,13 +94,13 @@ def test_the_metadata_states_the_measured_error(small):
     assert data["sigma"][0][-1] == [3.0] * 6  # d = 1: sigma = 2 + lam, lam = 1
 
 
-def test_without_the_extra_the_cli_exits_2_with_one_line(tmp_path):
+def test_without_the_extra_the_cli_exits_2_with_one_line(cli, tmp_path):
     code = (
         "import sys; sys.modules['bokeh'] = None\n"
         "from cascade_theory.cli import main\n"
         f"sys.exit(main(['explore', '--html', {str(tmp_path / 'x.html')!r}, '--d', '1']))\n"
     )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    run = cli.python("-c", code)
     assert run.returncode == 2
     assert run.stderr.strip().splitlines() == [
         'cascade-theory: error: explore --html needs Bokeh: pip install "cascade-theory[web]"'
@@ -116,13 +115,9 @@ def test_the_library_names_the_extra_too(tmp_path, monkeypatch):
 
 
 @pytest.mark.slow
-def test_the_cli_writes_the_page(tmp_path):
+def test_the_cli_writes_the_page(cli, tmp_path):
     out = tmp_path / "sub" / "out.html"
-    run = subprocess.run(
-        [sys.executable, "-m", "cascade_theory", "explore", "--html", str(out), "--d", "1,2",
-         "--workers", "2"],
-        capture_output=True, text=True, cwd=ROOT, timeout=300,
-    )  # fmt: skip
+    run = cli.run("explore", "--html", str(out), "--d", "1,2", "--workers", "2", timeout=300)
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip() == str(out)
     assert page_json(parse(out))["d_labels"] == ["1", "2"]

@@ -22,7 +22,7 @@ pytest.importorskip("bokeh")
 webdriver = pytest.importorskip("selenium.webdriver")
 
 CHROMIUM, CHROMEDRIVER = Path("/usr/bin/chromium"), Path("/usr/bin/chromedriver")
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 POINTS = [  # (d, lam, r): nodes of neither grid, an end of each slider, d = 1
     ("3", 1.0, 0.9), ("2", 0.0, 0.0), ("4", 0.37, 0.555), ("2", 0.73, 0.987),
     ("1", 0.5, 0.3), ("3", 0.5, 0.999), ("4", 0.11, 0.123),
