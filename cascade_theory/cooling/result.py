@@ -30,6 +30,7 @@ __all__ = [
     "phi_d_point",
     "phi_point",
     "phi_result",
+    "printed_relative_bound",
     "two_digits_up",
 ]
 
@@ -50,6 +51,29 @@ def bounded_text(value, bound, digits: int) -> tuple[str, str]:
         text = mpmath.nstr(value, shown, strip_zeros=False)
         total = bound + abs(mpmath.mpf(text) - value)
     return text, two_digits_up(total)
+
+
+def printed_relative_bound(text: str, bound: str) -> float:
+    """The relative bound of a printed value: ``bound / |text|``, rounded up to a float.
+
+    ``bound`` is the absolute bound on the printed decimal ``text`` (as
+    :func:`bounded_text` gives it, the rounding of ``text`` included), so the
+    result bounds ``|exact - text| / |text|``.
+
+    Examples
+    --------
+    >>> printed_relative_bound("7.0033809e-6375", "3.8e-6383")  # phi --x 2^-200 --lam 1
+    5.5e-09
+    """
+    import math
+
+    with mpmath.workdps(30):
+        value = mpmath.mpf(text)
+        if value == 0:
+            return math.inf
+        # up by 1e-15 before the two-digit rounding up: the float of the text stays above it
+        rel = mpmath.mpf(bound) / abs(value) * (1 + mpmath.mpf(10) ** -15)
+    return float(two_digits_up(rel))
 
 
 def two_digits_up(x) -> str:
@@ -82,7 +106,7 @@ class PhiResult:
     digits : int
         Requested significant digits.
     phi, one_minus_phi : str
-        The printed values (``one_minus_phi`` None below the d > 1 solution's range).
+        The printed values (d > 1 or r > 0 below the solution's ``x_min``: refused).
     method : str
         ``"exact"`` (the series of Eq. (phix-g)), ``"asymptotic"`` (the saddle point
         of docs/asymptotic.md, with an error bound) or ``"cutoff_d"`` (d > 1 or r > 0).
@@ -101,7 +125,8 @@ class PhiResult:
     error_bound : tuple of str, optional
         Bounds on the printed ``phi`` and ``1 - phi`` (asymptotic).
     relative_error_bound : float, optional
-        The relative bound on ``1 - phi`` before rounding (asymptotic).
+        The relative bound on the printed ``1 - phi`` (asymptotic): the bound of the
+        asymptotic form plus the rounding of the printed decimal, over the printed value.
     """
 
     x: str
@@ -172,8 +197,8 @@ class PhiResult:
             f"{head}  (|error| <= {phi_bound})",
             f"1 - phi = {self.one_minus_phi}  (|error| <= {omp_bound})",
             f"method: asymptotic, {self.method_detail} (docs/asymptotic.md)",
-            f"error bound: relative {self.relative_error_bound:.2g} in 1 - phi before rounding; "
-            "printed digits are all supported by it",
+            f"error bound: relative {self.relative_error_bound:.2g} in 1 - phi as printed "
+            "(the asymptotic bound plus the rounding of the printed digits)",
         ]
 
     def _repr_html_(self) -> str:
@@ -216,8 +241,12 @@ def _phi_asymptotic(x: str, lam: str, digits: int, predicted: float | None) -> P
     seconds = time.perf_counter() - start
     with mpmath.workdps(digits + 10):
         value = 1 - tail.value  # phi, with the same absolute error bound
-    phi_text, phi_bound = bounded_text(value, tail.bound, digits)
+    phi_text, _ = bounded_text(value, tail.bound, digits)
+    with mpmath.workdps(digits + 20):  # the text vs 1 - tail itself, not vs 1 - tail
+        # rounded at digits + 10 (which is 1 when the tail is below 10^-(digits + 10))
+        phi_bound = two_digits_up(tail.bound + abs((mpmath.mpf(phi_text) - 1) + tail.value))
     omp_text, omp_bound = bounded_text(tail.value, tail.bound, digits)
+    relative = printed_relative_bound(omp_text, omp_bound)
     return PhiResult(
         str(x),
         str(lam),
@@ -230,23 +259,29 @@ def _phi_asymptotic(x: str, lam: str, digits: int, predicted: float | None) -> P
         value=value,
         method_detail=tail.method,
         error_bound=(phi_bound, omp_bound),
-        relative_error_bound=tail.relative_bound,
+        relative_error_bound=relative,
     )
 
 
 def phi_d_point(x: str, lam: str, P, digits: int, predicted: float | None) -> PhiResult:
-    """Phi in d > 1 or r > 0 (``P``: the point's Params), by the solver of cutoff_d."""
+    """Phi in d > 1 or r > 0 (``P``: the point's Params), by the solver of cutoff_d.
+
+    Raises :class:`ParameterError` for ``0 < x < x_min`` of the solution, as
+    :func:`~cascade_theory.cooling.cutoff_d.one_minus_phi_d` does: there
+    ``1 - phi`` is below the collocation's range.
+    """
     from .cutoff import parse_x
     from .cutoff_d import one_minus_phi_d, phi_d
 
     xv = parse_x(x)
     start = time.perf_counter()
+    # below the solution's x_min (0 < x < x_min) 1 - phi is known only as the power law
+    # of docs/cooling.md, whose constant has no error bound: refused (ParameterError),
+    # as one_minus_phi_d refuses it, rather than printing phi = 1 without 1 - phi
+    tail = one_minus_phi_d(x, lam, P.d, P.r, digits=digits)  # x as typed, in the error
     value = phi_d(xv, lam, P.d, P.r, digits=digits)
     phi_text = mpmath.nstr(value, digits, strip_zeros=False)
-    try:
-        omp_text = mpmath.nstr(one_minus_phi_d(xv, lam, P.d, P.r, digits=digits), digits)
-    except ParameterError:  # below the solution's x_min: 1 - phi only as a power law
-        omp_text = None
+    omp_text = mpmath.nstr(tail, digits)
     seconds = time.perf_counter() - start
     return PhiResult(
         str(x),

@@ -93,6 +93,7 @@ __all__ = [
     "sigma_bounds",
     "sigma_certified_digits",
     "sigma_enclosure",
+    "sigma_excess",
     "sigma_quasi_elastic",
     "sigma_species_certified",
 ]
@@ -523,6 +524,35 @@ def _sigma_general(model: CollisionModel, digits: int) -> mpmath.mpf:
         return +value
 
 
+def sigma_excess(
+    d: object, lam: object = None, r: object = None, *, digits: int = 30
+) -> mpmath.mpf:
+    """``s = sigma - d - lam`` to ``digits`` significant digits (the root of Eq. (main) in s).
+
+    The same verified root as :func:`sigma` (arguments as there), kept apart
+    from ``d + lam``: at huge ``d`` the printed sigma is ``d + lam`` to its
+    digits, and ``s`` (between 1 and 2, Sec. V) is the informative part.
+
+    Examples
+    --------
+    >>> import mpmath
+    >>> print(mpmath.nstr(sigma_excess(3, 1, 0, digits=15), 15))  # 5.23365... - 4
+    1.23365261443688
+    >>> print(mpmath.nstr(sigma_excess("1e400", 1, 0, digits=12), 12))  # sigma = 1e400 + 2.99...
+    1.99761768214
+    """
+    digits = check_digits(digits)
+    model, P = _resolve(d, lam, r)
+    warn_inexact({"d": d, "lam": lam, "r": r}, digits)
+    eq = ModelEquation(model) if P is None else Equation(P)
+    if eq.one_d:  # Eq. (sigma-1d): sigma = 2 + lam, s = 1 exactly
+        with mpmath.workdps(digits + 3):
+            return mpmath.mpf(1)
+    s, _ = _solve(eq, digits)
+    with mpmath.workdps(digits + 3):
+        return +s
+
+
 def _shifted(sigma: object, model: CollisionModel, extra: int, digits: int) -> mpmath.mpf:
     """``s = sigma - d - lam`` at the precision the evaluations need."""
     with mpmath.workdps(digits + GUARD + extra):
@@ -759,6 +789,27 @@ class Enclosure:
             return bool(self.lower <= x <= self.upper)  # mpf comparisons are exact
         value = exact(x, "x")
         return exact(self.lower, "lower") <= value <= exact(self.upper, "upper")
+
+    def __repr__(self) -> str:
+        """The ends to enough digits to tell them apart (two past the first that differs).
+
+        Examples
+        --------
+        >>> upper = mpmath.fadd(1, mpmath.ldexp(1, -80), exact=True)  # 1 + 8.3e-25
+        >>> repr(Enclosure(mpmath.mpf(1), upper, 24, "ex")).split(", digits")[0]
+        "Enclosure(lower=mpf('1.0'), upper=mpf('1.00000000000000000000000083')"
+        """
+        n = 17
+        if self.lower != self.upper:
+            with mpmath.workdps(30):
+                top = max(abs(self.lower), abs(self.upper))
+                n = max(n, int(mpmath.ceil(mpmath.log10(top / self.width))) + 2)
+        with mpmath.workdps(n + 5):
+            ends = [repr(mpmath.nstr(x, n)) for x in (self.lower, self.upper)]
+        return (
+            f"Enclosure(lower=mpf({ends[0]}), upper=mpf({ends[1]}), digits={self.digits!r}, "
+            f"method={self.method!r})"
+        )
 
     def __str__(self) -> str:
         n = self.digits + 3

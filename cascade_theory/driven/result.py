@@ -23,7 +23,12 @@ from ..core.atomic import strict_json
 from ..core.params import ParameterError
 from ..core.precision import decimal_outward
 
-__all__ = ["SigmaResult", "model_wanted", "sigma_point", "sigma_result"]
+__all__ = ["HUGE_D", "SigmaResult", "model_wanted", "sigma_point", "sigma_result"]
+
+HUGE_D = 10**6
+"""From ``d + lam >= HUGE_D`` on (paper's model), a result also gives ``s = sigma - d - lam``
+and prints its bounds as ``d + lam + 1 <= sigma <= d + lam + 2``: the printed sigma carries
+six digits fewer of ``s`` than it has, and the bounds are long integers."""
 
 
 def _frac(x: Fraction) -> str:
@@ -56,6 +61,11 @@ class SigmaResult:
         The collision model, None for the paper's model with ``0 <= lam <= 1``.
     bounds : tuple of Fraction or None
         The paper's elementary bounds on sigma (paper's model only).
+    excess : str or None
+        ``s = sigma - d - lam`` to ``digits`` significant digits, for huge ``d``
+        (``d + lam >= HUGE_D``, paper's model; else None).
+    certified_text : str or None
+        The longest correctly rounded decimal the enclosure proves (certified only).
     """
 
     d: str
@@ -71,6 +81,8 @@ class SigmaResult:
     seconds: float
     model: object = field(default=None, repr=False)
     bounds: tuple[Fraction, Fraction] | None = None
+    excess: str | None = None
+    certified_text: str | None = None
 
     @property
     def certified(self) -> bool:
@@ -83,6 +95,8 @@ class SigmaResult:
         out["sigma"] = self.sigma
         if self.model is not None:
             out["model"] = self.model.as_dict()
+        if self.excess is not None:
+            out["s"] = self.excess
         if self.certified:
             out |= {"lower": self.lower, "upper": self.upper}
         return out | {"predicted_seconds": self.predicted_seconds, "seconds": self.seconds}
@@ -93,21 +107,59 @@ class SigmaResult:
         head = f"sigma({self.model.name}: {where})" if self.model is not None else f"sigma({where})"
         head += f" = {self.sigma}"
         if not single:
-            return [head + (f"  certified [{self.lower}, {self.upper}]" if self.certified else "")]
+            if self.excess is not None:
+                head += f"  s = sigma - d - lam = {self.excess}"
+            if self.certified:
+                n = significant_digits(self.certified_text) if self.certified_text else 0
+                head += f"  certified [{self.lower}, {self.upper}] ({n} digits proved)"
+            return [head]
         out = [head]
         if self.model is not None:
             out.append(f"model: {strict_json(self.model.as_dict())}")
+        elif self.excess is not None:  # huge d: the bounds in words, s to every digit
+            out.append("bounds: d + lam + 1 <= sigma <= d + lam + 2")
+            out.append(f"s = sigma - d - lam = {self.excess}")
         else:
             lo, hi = self.bounds
             out.append(f"bounds: {_frac(lo)} <= sigma <= {_frac(hi)}")
         if self.certified:
             out.append(f"certified: {self.lower} <= sigma <= {self.upper}  ({self.method})")
+            out.append(proved_line(self.certified_text))
         return out
 
     def _repr_html_(self) -> str:
         from ..outputs.notebook import record_html
 
         return record_html(f"sigma, {self.method}", self.as_record())
+
+
+def significant_digits(text: str) -> int:
+    """The number of significant digits of a decimal text (``"0.0120"``: 3).
+
+    Examples
+    --------
+    >>> significant_digits("5.2336"), significant_digits("-0.00120e5"), significant_digits("3")
+    (5, 3, 1)
+    """
+    mantissa = text.lower().lstrip("+-").split("e")[0].replace(".", "")
+    return len(mantissa.lstrip("0")) or 1
+
+
+def proved_line(text: str | None) -> str:
+    """The line that says how many digits an enclosure proves, and which.
+
+    Examples
+    --------
+    >>> proved_line("5.2336526144368812942028012284")
+    'proved: 29 digits, 5.2336526144368812942028012284 (every number in the enclosure rounds to it)'
+    """
+    if not text:
+        return "proved: no digit (the enclosure is wider than its leading digit)"
+    n = significant_digits(text)
+    return (
+        f"proved: {n} digit{'s' if n != 1 else ''}, {text} "
+        "(every number in the enclosure rounds to it)"
+    )
 
 
 def sigma_point(
@@ -123,19 +175,22 @@ def sigma_point(
     ``shown`` is the point as the user typed it (``d``, ``lam``, ``r``).
     """
     from ..collision import is_model as model_given
-    from .exponent import sigma, sigma_bounds, sigma_enclosure
+    from .exponent import sigma, sigma_bounds, sigma_enclosure, sigma_excess
 
     is_model = model_given(point)
     args = (point,) if is_model else (point, None, None)
     start = time.perf_counter()
     text = mpmath.nstr(sigma(*args, digits=digits), digits, strip_zeros=False)
     enc = sigma_enclosure(*args, digits=digits) if certified else None
-    seconds = time.perf_counter() - start
     lower = upper = None
     if enc is not None:
         lower = decimal_outward(enc.lower, digits + 5, "down")
         upper = decimal_outward(enc.upper, digits + 5, "up")
     method = enc.method if enc is not None else "root verified at a second precision"
+    excess = None
+    if not is_model and point.d + point.lam >= HUGE_D:
+        excess = mpmath.nstr(sigma_excess(point, digits=digits), digits, strip_zeros=False)
+    seconds = time.perf_counter() - start
     return SigmaResult(
         *shown,
         digits,
@@ -148,6 +203,8 @@ def sigma_point(
         seconds,
         model=point if is_model else None,
         bounds=None if is_model else sigma_bounds(point.d, point.lam),
+        excess=excess,
+        certified_text=enc.certified_digits if enc is not None else None,
     )
 
 
