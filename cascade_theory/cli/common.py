@@ -18,6 +18,7 @@ from ..core.params import ParameterError
 
 __all__ = [
     "LAM_HELP",
+    "LAW_SHAPES",
     "PROGRESS_SECONDS",
     "Command",
     "Parser",
@@ -31,6 +32,7 @@ __all__ = [
     "figure_path",
     "int_arg",
     "items",
+    "law_spellings",
     "max_seconds",
     "out_path",
     "params",
@@ -166,11 +168,41 @@ def write_text(out: Path | None, text: str) -> None:
 
 
 # ----------------------------------------------------------------- display ----
+LAW_SHAPES = {
+    "values": "values:R1,R2,...:weights:W1,W2,...",
+    "uniform": "uniform:LO:HI",
+    "beta": "beta:A:B",
+    "viscoelastic": "viscoelastic:C1:C2",
+}
+"""How each built-in law of r is spelled (a registered law: ``NAME:...``)."""
+
+
+def law_spellings() -> str:
+    """Every spelling of a random ``r`` the registry accepts, in its order (for ``--r`` help).
+
+    Examples
+    --------
+    >>> law_spellings().split(", ")[:2]
+    ['values:R1,R2,...:weights:W1,W2,...', 'uniform:LO:HI']
+    """
+    from ..collision import law_names
+
+    return ", ".join(LAW_SHAPES.get(name, f"{name}:...") for name in law_names())
+
+
 def console(stderr: bool = False):
-    """A rich console of the terminal's width (COLUMNS or 80 when piped)."""
+    """A rich console of the terminal's width (COLUMNS or 80 when piped).
+
+    On stderr (the progress bars) it is quiet when stderr is not a terminal: a
+    transient bar draws nothing there, and rich would still end it with an empty
+    line (issue 27: an empty line before "interrupted").
+    """
     from rich.console import Console
 
-    return Console(stderr=stderr)
+    out = Console(stderr=stderr)
+    if stderr and not out.is_terminal:
+        out.quiet = True
+    return out
 
 
 def progress_bar(total_hint: str):

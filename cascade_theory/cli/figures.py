@@ -92,6 +92,10 @@ def _plot_simulation(result_path: str, out: Path) -> list[Path]:
         ) from None
     if not isinstance(data, dict) or "scene" not in data:
         raise ParameterError("result", result_path, "a result.json written by simulate --out")
+    if data.get("engine") == "hcs":  # drawn from the result dict in outputs/
+        from ..outputs.plots import plot_hcs
+
+        return [plot_hcs(data, out)]
     return plot_result(data, out)
 
 

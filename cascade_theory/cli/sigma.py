@@ -20,6 +20,7 @@ from .common import (
     budget,
     digits_arg,
     fewer_digits,
+    law_spellings,
     max_seconds,
     params,
     predicted_bar,
@@ -53,7 +54,7 @@ def args_sigma(p: argparse.ArgumentParser) -> None:
         "--r",
         required=True,
         help="restitution coefficient 0 <= r < 1, exact: 0.9, 9/10, 1-1e-50 (list: 0,0.5,0.9); "
-        "or a random r: uniform:LO:HI, beta:A:B",
+        "or a random r: " + law_spellings(),
     )
     p.add_argument("--digits", default="30", help="significant digits (default 30)")
     p.add_argument("--certified", action="store_true", help="also prove an enclosure with Arb")

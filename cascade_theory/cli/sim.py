@@ -69,11 +69,15 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     bar, update = common.progress_bar(f"simulating {scene.name}")  # looked up when run
     with bar:
         result = simulate(scene, progress=update)
+    data = result_record(result)
     if out is not None:
         from ..sim.report import write_result
 
         write_result(result, out, figure=args.figure)
-    data = result_record(result)
+        if data.get("engine") == "hcs":  # write_result draws f(v) only: the hcs figure here
+            from ..outputs.plots import plot_hcs
+
+            plot_hcs(data, out / args.figure)
     print(strict_json(data) if args.json else sim_summary(data))
     if data.get("partial"):
         print("cascade-theory: interrupted; the results above are partial", file=sys.stderr)

@@ -309,8 +309,9 @@ class MixturePanels:
     Left: sigma against ``m2/m1`` (log scale) at the current composition; right:
     sigma against ``x1`` at the current mass ratio; both inside the band
     ``d + 1 + lam <= sigma <= d + 2 + lam`` with the paper's value (equal masses,
-    Eq. (main)) dashed.  Values come from :func:`~cascade_theory.driven.exponent.sigma`
-    at 10 digits (a few milliseconds each).
+    Eq. (main)) dashed; each panel has a legend naming its curve, point, band and
+    line.  Values come from :func:`~cascade_theory.driven.exponent.sigma` at 10
+    digits (a few milliseconds each).
 
     Examples
     --------
@@ -329,8 +330,8 @@ class MixturePanels:
         self.x1s = np.linspace(*X1_RANGE, n)
         (self.mass_curve,) = self.ax_mass.plot([], [], color="C0", label="mixture")
         (self.x1_curve,) = self.ax_x1.plot([], [], color="C2", label="mixture")
-        (self.mass_point,) = self.ax_mass.plot([], [], "o", color="k")
-        (self.x1_point,) = self.ax_x1.plot([], [], "o", color="k")
+        (self.mass_point,) = self.ax_mass.plot([], [], "o", color="k", label="current point")
+        (self.x1_point,) = self.ax_x1.plot([], [], "o", color="k", label="current point")
         self.paper_lines: list = []
         self.bands: list = []
         self.ax_mass.set_xscale("log")
@@ -355,10 +356,19 @@ class MixturePanels:
         for artist in self.bands + self.paper_lines:
             artist.remove()
         paper = float(sigma(Params(*(Fraction(v).limit_denominator(10**6) for v in (d, lam, r)))))
+        band = "band d + 1 + lam <= sigma <= d + 2 + lam"
         self.bands = [
-            ax.axhspan(d + 1 + lam, d + 2 + lam, color="C0", alpha=0.1) for ax in self.axes
+            ax.axhspan(d + 1 + lam, d + 2 + lam, color="C0", alpha=0.1, label=band)
+            for ax in self.axes
         ]
-        self.paper_lines = [ax.axhline(paper, ls="--", color="C1", lw=1) for ax in self.axes]
+        self.paper_lines = [
+            ax.axhline(paper, ls="--", color="C1", lw=1, label="equal masses: Eq. (main)")
+            for ax in self.axes
+        ]
+        self.mass_curve.set_label(f"mixture at x1 = {x1:.3g}")
+        self.x1_curve.set_label(f"mixture at m2/m1 = {mass_ratio:.3g}")
+        for ax in self.axes:  # redrawn with the new band, line and labels
+            ax.legend(loc="best", fontsize=7, frameon=False)
         self.current_sigma = sigma(mixture_model(d, lam, r, mass_ratio, x1), digits=12)
         value = float(self.current_sigma)
         self.mass_point.set_data([mass_ratio], [value])

@@ -23,6 +23,7 @@ __all__ = [
     "FIGURES",
     "FORMATS",
     "figure",
+    "plot_hcs",
     "plot_lognormal",
     "plot_ms_sign_map",
     "plot_phi",
@@ -161,6 +162,67 @@ def plot_sigma_vs_r(path: str | Path, n_r: int = 60, ds=(3, 2), lams=(1, 0)) -> 
     ax.set_xlim(0, 1)
     ax.set_title(r"bands: $d + 1 + \lambda \leq \sigma \leq d + 2 + \lambda$", fontsize=10)
     ax.legend(frameon=False, fontsize=8, loc="upper left")
+    return save(fig, path)
+
+
+def plot_hcs(result: dict, path: str | Path) -> Path:
+    """The figure of a homogeneous-cooling (``hcs``) result, drawn from its result dict.
+
+    Left: the scaled density ``F(c)`` of the pooled tail (log scale) with each
+    window's fit ``exp(-A c^b)`` (the constant from the data at ``c_from``).
+    Right: ``a2`` with its 95% interval against the result's theory values
+    (exact for Maxwell molecules, first Sonine otherwise).  The Haff law's
+    fitted rate or exponent is in the title.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> res = {"engine": "hcs", "scene": {"scene": {"name": "demo"}}, "a2": 0.2,
+    ...        "a2_ci": [0.19, 0.21], "a2_exact": 0.207,
+    ...        "tail": {"c": [0.5, 1.5, 2.5], "F": [0.2, 0.05, 0.004], "counts": [9, 9, 9],
+    ...                 "windows": [{"c_from": 1.0, "A": 1.4, "b": 1.2, "c_to": 2.5}]}}
+    >>> plot_hcs(res, pathlib.Path(tempfile.mkdtemp()) / "hcs.svg").suffix
+    '.svg'
+    """
+    path = Path(path)
+    fig, (ax, bx) = figure((9.5, 4), ncols=2)
+    tail = result.get("tail") or {}
+    c, F = np.array(tail.get("c", []), float), np.array(tail.get("F", []), float)
+    keep = (np.array(tail.get("counts", []), float) > 0) & (F > 0) if len(F) else []
+    if len(F):
+        ax.semilogy(c[keep], F[keep], ".", ms=3, color="k", label="simulation F(c)")
+    for k, w in enumerate(tail.get("windows", [])):
+        if "b" not in w or not len(F):
+            continue
+        xs = np.linspace(w["c_from"], w["c_to"], 60)
+        i = int(np.argmin(np.abs(c - w["c_from"])))  # through the data at c_from
+        fit = F[i] * np.exp(-w["A"] * (xs ** w["b"] - c[i] ** w["b"]))
+        ax.semilogy(xs, fit, "-", color=f"C{k}",
+                    label=f"exp(-A c^b), c >= {w['c_from']:g}: b = {w['b']:.3g}")  # fmt: skip
+    ax.set_xlabel("scaled speed c")
+    ax.set_ylabel("F(c)")
+    ax.legend(frameon=False, fontsize=8)
+    refs = [(key, label) for key, label in (
+        ("a2_exact", "exact (Maxwell, Santos 2003)"),
+        ("a2_sonine_vne", "first Sonine (van Noije-Ernst)"),
+        ("a2_sonine_b", "Sonine method B"),
+    ) if key in result]  # fmt: skip
+    if "a2" in result:
+        lo, hi = result["a2_ci"]
+        bx.errorbar([0], [result["a2"]], yerr=[[result["a2"] - lo], [hi - result["a2"]]],
+                    fmt="o", color="k", capsize=4, label="simulation, 95% CI")  # fmt: skip
+        for k, (key, label) in enumerate(refs):
+            bx.axhline(result[key], color=f"C{k + 2}", ls="--", label=label)
+        bx.legend(frameon=False, fontsize=8, loc="lower right")
+    bx.set_xticks([])
+    bx.set_ylabel("a2 (fourth-cumulant coefficient)")
+    haff = result.get("haff") or {}
+    title = result["scene"]["scene"]["name"]
+    if "m" in haff:
+        title += f": Haff exponent m = {haff['m']:.4g} (theory {haff['m_theory']:.4g})"
+    elif "zeta" in haff:
+        title += f": Haff rate zeta = {haff['zeta']:.4g}"
+    fig.suptitle(title, fontsize=10)
     return save(fig, path)
 
 

@@ -23,6 +23,7 @@ __all__ = [
     "bench_sim_line",
     "bench_worst_cost_line",
     "ensemble_summary",
+    "hcs_lines",
     "over_budget",
     "predicted_line",
     "proof_cells",
@@ -168,8 +169,72 @@ _SUMMARY_KEYS = (
 )
 
 
+def _interval(value: float, ci) -> str:
+    lo, hi = ci
+    return f"{value:.5g}  95% CI [{lo:.5g}, {hi:.5g}]"
+
+
+def hcs_lines(result: Mapping) -> list[str]:
+    """An ``hcs`` result's a2, Haff law and tail fits, as the lines ``simulate`` prints.
+
+    Examples
+    --------
+    >>> hcs_lines({"a2": 0.2082, "a2_ci": [0.2054, 0.2109], "a2_exact": 0.2069,
+    ...            "haff": {"law": "T = T_a exp(-zeta (t - t_a))", "zeta": 0.12497,
+    ...                     "zeta_ci": [0.1249, 0.1250], "span_decades_T": 8.68,
+    ...                     "max_abs_ln_residual": 0.0087}})[0]
+    '  a2 = 0.2082  95% CI [0.2054, 0.2109]  exact 0.2069 (Maxwell molecules, Santos 2003)'
+    """
+    lines = []
+    if "a2" in result:
+        line = f"  a2 = {_interval(result['a2'], result['a2_ci'])}"
+        if "a2_exact" in result:
+            line += f"  exact {result['a2_exact']:.5g} (Maxwell molecules, Santos 2003)"
+        if "a2_sonine_vne" in result:
+            line += f"  first Sonine {result['a2_sonine_vne']:.5g} (van Noije-Ernst)"
+        if "a2_sonine_b" in result:
+            line += f", {result['a2_sonine_b']:.5g} (Sonine method B)"
+        lines.append(line)
+    haff = result.get("haff")
+    if haff:
+        lines.append(f"  Haff law: {haff['law']}")
+        if "m" in haff:
+            lines.append(
+                f"    exponent m = {_interval(haff['m'], haff['m_ci'])}  theory 2/lam = "
+                f"{haff['m_theory']:.5g}  (t0 = {haff['t0']:.4g}, zeta = {haff['zeta']:.5g})"
+            )
+        else:
+            lines.append(f"    cooling rate zeta = {_interval(haff['zeta'], haff['zeta_ci'])}")
+        lines.append(
+            f"    over {haff['span_decades_T']:.3g} decades of T, max |ln residual| "
+            f"{haff['max_abs_ln_residual']:.3g}"
+        )
+    tail = result.get("tail")
+    if tail:
+        reach = ""
+        if "c_max" in tail:
+            reach = f" (data to c = {tail['c_max']:.4g}, {tail['decades']:.3g} decades of F)"
+        lines.append(f"  tail: fits of F(c) ~ exp(-A c^b) from c_from{reach}")
+        for w in tail.get("windows", []):
+            if "b" not in w:
+                lines.append(f"    c >= {w['c_from']:g}: no fit")
+                continue
+            b = _interval(w["b"], w["b_ci"]) if "b_ci" in w else f"{w['b']:.5g}"
+            lines.append(
+                f"    c = {w['c_from']:g} .. {w['c_to']:.4g}: b = {b}, A = {w['A']:.4g}  "
+                f"(Eq. (psi): b_psi = lam = {w['b_psi']:g})"
+            )
+    for key, why in (result.get("reasons") or {}).items():
+        lines.append(f"  {key}: {why}")
+    return lines
+
+
 def sim_summary(result: Mapping) -> str:
-    """A simulation result (its JSON record) as the lines ``simulate`` prints."""
+    """A simulation result (its JSON record) as the lines ``simulate`` prints.
+
+    An ``hcs`` result adds :func:`hcs_lines`; a result with a verdict on the
+    theory (a fitted tail exponent) prints it.
+    """
     lines = [f"scene {result['scene']['scene']['name']} ({result['engine']})"]
     for key in _SUMMARY_KEYS:
         if key in result:
@@ -197,6 +262,10 @@ def sim_summary(result: Mapping) -> str:
             f"  Lorentzian: v0 = {lz['v0']:.4g}, KS = {lz['ks']:.4g} "
             f"(5% critical {lz['ks_critical_5pct']:.4g})"
         )
+    if "verdict" in result:
+        lines.append(f"  verdict: {result['verdict']}")
+    if result.get("engine") == "hcs":
+        lines.extend(hcs_lines(result))
     return "\n".join(lines)
 
 
