@@ -152,3 +152,8 @@ def test_phi_d2_below_x_min_refuses_as_python_does():
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and str(exc.value) in lines[0], lines
     assert "x_min of the solution" in lines[0]
+    # the Python call refuses too (it returned one_minus_phi None), naming x as typed
+    from cascade_theory.cooling.result import phi_result
+
+    with pytest.raises(ParameterError, match=r"x = 2\^-30 is out of range: allowed x = 0 or"):
+        phi_result("2^-30", 1, d=2)

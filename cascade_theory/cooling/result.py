@@ -278,7 +278,12 @@ def phi_d_point(x: str, lam: str, P, digits: int, predicted: float | None) -> Ph
     # below the solution's x_min (0 < x < x_min) 1 - phi is known only as the power law
     # of docs/cooling.md, whose constant has no error bound: refused (ParameterError),
     # as one_minus_phi_d refuses it, rather than printing phi = 1 without 1 - phi
-    tail = one_minus_phi_d(x, lam, P.d, P.r, digits=digits)  # x as typed, in the error
+    try:
+        tail = one_minus_phi_d(xv, lam, P.d, P.r, digits=digits)
+    except ParameterError as exc:  # name x as typed (2^-30, 1e-12), as Python's call does
+        if exc.name != "x":
+            raise
+        raise ParameterError("x", x, exc.allowed, exc.reason, kind=exc.kind) from None
     value = phi_d(xv, lam, P.d, P.r, digits=digits)
     phi_text = mpmath.nstr(value, digits, strip_zeros=False)
     omp_text = mpmath.nstr(tail, digits)
