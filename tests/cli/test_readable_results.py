@@ -4,33 +4,18 @@ CLI behaviour runs in a subprocess, with PYTHONPATH set to this worktree.
 """
 
 import json
-import os
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import mpmath
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def run(*args, timeout=300):
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=env,
-        cwd=ROOT,
-    )
+ROOT = Path(__file__).resolve().parents[2]
 
 
 # -- item 5: huge d --------------------------------------------------------------------------
-def test_huge_d_prints_s_and_the_bounds_in_words():
-    out = run("sigma", "--d", "1e400", "--lam", "1", "--r", "0", "--digits", "12")
+def test_huge_d_prints_s_and_the_bounds_in_words(cli):
+    out = cli.run("sigma", "--d", "1e400", "--lam", "1", "--r", "0", "--digits", "12")
     assert out.returncode == 0, out.stderr
     lines = out.stdout.splitlines()
     assert lines[0] == "sigma(d=1e400, lam=1, r=0) = 1.00000000000e+400"
@@ -47,8 +32,8 @@ def test_huge_d_prints_s_and_the_bounds_in_words():
     assert 1 <= ref <= 2  # within the paper's bounds
 
 
-def test_huge_d_json_has_s_at_the_threshold():
-    out = run("sigma", "--d", "1000000", "--lam", "1", "--r", "0", "--digits", "20", "--json")
+def test_huge_d_json_has_s_at_the_threshold(cli):
+    out = cli.run("sigma", "--d", "1000000", "--lam", "1", "--r", "0", "--digits", "20", "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     from cascade_theory import sigma
@@ -59,8 +44,8 @@ def test_huge_d_json_has_s_at_the_threshold():
     assert data["sigma"].startswith("1000002.85494705")
 
 
-def test_ordinary_d_keeps_its_bounds():
-    out = run("sigma", "--d", "3", "--lam", "1", "--r", "0", "--digits", "12", "--json")
+def test_ordinary_d_keeps_its_bounds(cli):
+    out = cli.run("sigma", "--d", "3", "--lam", "1", "--r", "0", "--digits", "12", "--json")
     assert "s" not in json.loads(out.stdout)
 
 
@@ -70,8 +55,8 @@ def test_ordinary_d_keeps_its_bounds():
 EXACT_2M200 = "7.00338087138e-6375"
 
 
-def test_asymptotic_bounds_cover_the_printed_values():
-    out = run(
+def test_asymptotic_bounds_cover_the_printed_values(cli):
+    out = cli.run(
         "phi", "--x", "2^-200", "--lam", "1", "--digits", "10", "--method", "asymptotic", "--json"
     )
     assert out.returncode == 0, out.stderr
@@ -117,8 +102,8 @@ def test_enclosure_repr_tells_the_ends_apart():
         assert abs(low - enc.lower) < enc.width / 10 and abs(high - enc.upper) < enc.width / 10
 
 
-def test_certified_line_says_how_many_digits_are_proved():
-    out = run("sigma", "--d", "3", "--lam", "1", "--r", "0.5", "--certified")
+def test_certified_line_says_how_many_digits_are_proved(cli):
+    out = cli.run("sigma", "--d", "3", "--lam", "1", "--r", "0.5", "--certified")
     assert out.returncode == 0, out.stderr
     line = next(x for x in out.stdout.splitlines() if x.startswith("proved: "))
     m = re.fullmatch(r"proved: (\d+) digits, ([0-9.]+) \(every number in the enclosure .*\)", line)
@@ -140,11 +125,11 @@ def test_certified_line_says_how_many_digits_are_proved():
 
 # -- item 3: phi in d > 1 below the solution's range -----------------------------------------
 @pytest.mark.slow
-def test_phi_d2_below_x_min_refuses_as_python_does():
+def test_phi_d2_below_x_min_refuses_as_python_does(cli):
     from cascade_theory.cooling.cutoff_d import one_minus_phi_d
     from cascade_theory.core.params import ParameterError
 
-    out = run("phi", "--d", "2", "--lam", "1", "--x", "1e-12")
+    out = cli.run("phi", "--d", "2", "--lam", "1", "--x", "1e-12")
     with pytest.raises(ParameterError) as exc:  # the Python refusal, word for word
         one_minus_phi_d("1e-12", 1, 2, 0)
     assert out.returncode == 2, (out.stdout, out.stderr)

@@ -5,28 +5,19 @@ CLI behaviour runs in a subprocess, with PYTHONPATH set to this worktree.
 
 import os
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
 
 
-def run(*args):
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args],
-        capture_output=True, text=True, timeout=300, env=ENV, cwd=ROOT,
-    )  # fmt: skip
-
-
-def test_r_help_lists_every_law_spelling():
+def test_r_help_lists_every_law_spelling(cli):
     from cascade_theory.collision import law_names, parse_law
 
-    out = run("sigma", "--help")
+    out = cli.run("sigma", "--help")
     assert out.returncode == 0
     text = " ".join(out.stdout.split())  # argparse wraps the help
     # the registry's names (values, uniform, beta, viscoelastic), each with its spelling
@@ -58,12 +49,9 @@ def test_r_help_follows_the_registry():
     assert "rampxxvii" not in law_spellings()
 
 
-def interrupt(args, wait):
+def interrupt(cli, args, wait):
     """Start the CLI, wait, send SIGINT; (exit status, stdout, stderr, seconds to act)."""
-    p = subprocess.Popen(
-        [sys.executable, "-m", "cascade_theory", *args],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV, cwd=ROOT,
-    )  # fmt: skip
+    p = cli.popen(*args)
     time.sleep(wait)
     sent = time.monotonic()
     p.send_signal(signal.SIGINT)
@@ -78,8 +66,8 @@ def interrupt(args, wait):
         (["simulate", "cascade-3d-hard-spheres"], None),
     ],
 )
-def test_interrupted_has_no_empty_line_before_it(args, message):
-    status, out, err, _ = interrupt(args, wait=8)
+def test_interrupted_has_no_empty_line_before_it(cli, args, message):
+    status, out, err, _ = interrupt(cli, args, wait=8)
     assert status == 130, (status, err)
     assert not err.startswith("\n") and "\n\n" not in err, repr(err)
     if message is not None:

@@ -4,15 +4,12 @@ CLI behaviour runs in a subprocess, with PYTHONPATH set to this worktree.
 """
 
 import json
-import os
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 HCS = """[scene]
 name = "hcs-small"
@@ -41,25 +38,17 @@ tail_exponent = true
 """
 
 
-def run(*args, timeout=600):
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", *args],
-        capture_output=True, text=True, timeout=timeout, env=env, cwd=ROOT,
-    )  # fmt: skip
-
-
 def a2_maxwell(d: float, r: float) -> float:
     # Santos, Physica A 321, 442 (2003): the exact a2 of inelastic Maxwell molecules
     return 6 * (1 - r) ** 2 / (4 * d - 7 + 3 * r * (2 - r))
 
 
 @pytest.fixture(scope="module")
-def hcs_run(tmp_path_factory):
+def hcs_run(cli, tmp_path_factory):
     folder = tmp_path_factory.mktemp("hcs")
     scene = folder / "hcs.toml"
     scene.write_text(HCS, encoding="utf-8")
-    out = run("simulate", str(scene), "--out", str(folder / "out"), "--figure", "hcs.svg")
+    out = cli.run("simulate", str(scene), "--out", str(folder / "out"), "--figure", "hcs.svg")
     return folder, out
 
 
@@ -79,24 +68,24 @@ def test_hcs_summary_shows_a2_haff_and_tail(hcs_run):
     assert re.search(r"c = 2 \.\. \S+: b = \S+", text)
 
 
-def test_hcs_out_writes_its_figure_and_plot_simulation_redraws_it(hcs_run):
+def test_hcs_out_writes_its_figure_and_plot_simulation_redraws_it(cli, hcs_run):
     folder, out = hcs_run
     assert out.returncode == 0, out.stderr
     figure = folder / "out" / "hcs.svg"
     assert figure.stat().st_size > 1000 and "<svg" in figure.read_text(encoding="utf-8")[:500]
     data = json.loads((folder / "out" / "result.json").read_text(encoding="utf-8"))
     assert data["engine"] == "hcs" and "histogram" not in data
-    again = run("plot", "simulation", "--result", str(folder / "out" / "result.json"),
+    again = cli.run("plot", "simulation", "--result", str(folder / "out" / "result.json"),
                 "--out", str(folder / "again.png"))  # fmt: skip
     assert again.returncode == 0, again.stderr
     assert (folder / "again.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_cascade_verdict_on_the_terminal(tmp_path):
+def test_cascade_verdict_on_the_terminal(cli, tmp_path):
     scene = tmp_path / "c.toml"
     scene.write_text(CASCADE, encoding="utf-8")
-    text_out = run("simulate", str(scene))
-    json_out = run("simulate", str(scene), "--json")
+    text_out = cli.run("simulate", str(scene))
+    json_out = cli.run("simulate", str(scene), "--json")
     assert text_out.returncode == 0 and json_out.returncode == 0, text_out.stderr
     verdict = json.loads(json_out.stdout)["verdict"]  # same seed: the same run
     assert f"  verdict: {verdict}" in text_out.stdout.splitlines()
