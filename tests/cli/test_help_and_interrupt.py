@@ -3,7 +3,6 @@
 CLI behaviour runs in a subprocess, with PYTHONPATH set to this worktree.
 """
 
-import os
 import signal
 import time
 from pathlib import Path
@@ -11,7 +10,6 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
 
 
 def test_r_help_lists_every_law_spelling(cli):

@@ -179,7 +179,7 @@ def test_the_old_calls_return_what_they_did():
 
 
 def test_simulation_result_record_and_attributes():
-    res = Result({"model": "cascade", "sigma_estimate": 5.2, "sigma_ci": [5.1, 5.3],
+    res = Result({"engine": "cascade", "sigma_estimate": 5.2, "sigma_ci": [5.1, 5.3],
                   "wall_seconds": 1.5, "partial": True})  # fmt: skip
     assert res.value == 5.2 and res.bounds == (5.1, 5.3) and res.method == "cascade"
     assert res.seconds == 1.5 and res.predicted_seconds is None
@@ -194,7 +194,7 @@ def test_simulation_result_record_and_attributes():
 def test_ensemble_record_is_the_combination():
     from cascade_theory.sim.run import Ensemble
 
-    combined = {"scene": {"scene": {"name": "s"}}, "model": "cascade", "replicas": 2,
+    combined = {"scene": {"scene": {"name": "s"}}, "engine": "cascade", "replicas": 2,
                 "sigma_estimate": 5.2, "sigma_ci": [5.1, 5.3], "sigma_theory": 5.23}  # fmt: skip
     ens = Ensemble((1, 2), ({}, {}), combined)
     assert ens.as_record() is combined  # what simulate --replicas 2 --json prints

@@ -108,7 +108,7 @@ def scene_of(model, engine: str, **scene) -> dict:
     d = Fraction(options["d"])
     base = {
         "name": "conformance",
-        "model": engine,
+        "engine": engine,
         "d": int(d) if d.denominator == 1 else float(d),
         "lam": float(Fraction(options["lam"])),
         "r": r,

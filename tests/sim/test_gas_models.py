@@ -295,7 +295,7 @@ def test_gas_scene_runs_the_model_of_its_collision_table(table, model):
     ],
 )
 def test_bad_tables_are_refused_naming_the_key(table, engine, key):
-    data = gas_scene(table, model=engine)
+    data = gas_scene(table, engine=engine)
     if engine == "cascade":
         data["scene"] = {"engine": "cascade", "d": 2, "lam": 1}
         data["observe"] = {}
