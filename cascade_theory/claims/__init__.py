@@ -16,7 +16,8 @@ Statuses
 Every status comes from a named rule (:mod:`.rules`) recorded in the claim's
 ``verdict``.  Layout: :mod:`.base` (types and registries), :mod:`.rules`,
 :mod:`.evidence` (stored simulation results and their provenance),
-:mod:`.render` (Markdown), :mod:`.derivations` (the symbolic suite) and one
+:mod:`.render` (Markdown), :mod:`.parallel` (the checks over worker processes),
+:mod:`.derivations` (the symbolic suite) and one
 module per section of the paper (``sec2_inelastic_gases`` ...
 ``sec7_time_dependent``); importing this package registers them all.
 """
@@ -39,11 +40,14 @@ from .base import (
     Claim,
     Ledger,
     Status,
+    UnknownClaimError,
     Verdict,
     check_all,
+    check_ids,
     claim,
     claim_ids,
     rule,
+    select_ids,
 )
 from .render import ledger_markdown
 from .rules import printed_value_status
@@ -54,13 +58,16 @@ __all__ = [
     "Claim",
     "Ledger",
     "Status",
+    "UnknownClaimError",
     "Verdict",
     "check_all",
+    "check_ids",
     "claim",
     "claim_ids",
     "ledger_markdown",
     "printed_value_status",
     "rule",
+    "select_ids",
 ]
 
 _SECTIONS = (

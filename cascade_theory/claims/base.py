@@ -25,11 +25,14 @@ __all__ = [
     "Ledger",
     "LedgerError",
     "Status",
+    "UnknownClaimError",
     "Verdict",
     "check_all",
+    "check_ids",
     "claim",
     "claim_ids",
     "rule",
+    "select_ids",
     "weakest",
 ]
 
@@ -65,6 +68,13 @@ SECTIONS = ("I", "II", "III", "IV", "V", "VI", "VII", "VIII")
 
 class LedgerError(RuntimeError):
     """A check returned something the ledger cannot accept (wrong id, no rule)."""
+
+
+class UnknownClaimError(LedgerError, KeyError):
+    """An identifier that names no registered claim (the message names close ones)."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""
 
 
 class Verdict(NamedTuple):
@@ -259,11 +269,74 @@ def _accepted(entry: _Entry, result: object) -> Claim:
     return result
 
 
-def check_all(progress: Callable[[str], None] | None = None) -> list[Claim]:
-    """Run every check of the ledger and return the claims in order."""
+def select_ids(ids: Iterable[str] | None = None) -> list[str]:
+    """The registered claims ``ids`` names, in ledger order (all of them for ``None``).
+
+    Nothing is computed: the registry is looked up only.
+
+    Raises
+    ------
+    UnknownClaimError
+        An identifier that is not registered; the message names the closest ones.
+
+    Examples
+    --------
+    >>> select_ids(["sigma-bounds", "rule-1d"])
+    ['rule-1d', 'sigma-bounds']
+    >>> select_ids(["sigma-bound"])
+    Traceback (most recent call last):
+    ...
+    cascade_theory.claims.base.UnknownClaimError: no claim 'sigma-bound'; close: sigma-bounds, ...
+    """
+    known = claim_ids()
+    if ids is None:
+        return known
+    wanted = set(ids)
+    for cid in wanted:
+        if cid not in known:
+            import difflib
+
+            close = difflib.get_close_matches(cid, known, n=3, cutoff=0.5)
+            hint = f"; close: {', '.join(close)}" if close else "; see `verify --list`"
+            raise UnknownClaimError(f"no claim {cid!r}{hint}")
+    return [cid for cid in known if cid in wanted]
+
+
+def check_ids(ids: Iterable[str]) -> list[Claim]:
+    """Run the checks of the claims ``ids`` (registered identifiers), in the order given.
+
+    Only these checks run.  This is the unit of work of :func:`check_all`'s worker processes.
+    """
+    entries = {e.claim_id: e for e in _entries()}
+    out = []
+    for cid in ids:
+        if cid not in entries:
+            select_ids([cid])  # raises UnknownClaimError with close names
+        out.append(_accepted(entries[cid], entries[cid].check()))
+    return out
+
+
+def check_all(
+    progress: Callable[[str], None] | None = None,
+    *,
+    ids: Iterable[str] | None = None,
+    workers: int = 1,
+) -> list[Claim]:
+    """Run the checks of the ledger (or only those of ``ids``) and return the claims in order.
+
+    ``ids`` selects before anything is computed (:func:`select_ids`).  ``workers > 1``
+    spreads the checks over that many processes (:mod:`.parallel`); the claims come
+    back in ledger order, each computed exactly as in one process.
+    """
+    chosen = select_ids(ids)
     out = Ledger()  # a list that Jupyter shows as a table
-    for entry in _entries():
+    if workers > 1 and len(chosen) > 1:
+        from .parallel import check_parallel
+
+        out.extend(check_parallel(chosen, workers, progress))
+        return out
+    for cid in chosen:
         if progress is not None:
-            progress(entry.claim_id)
-        out.append(_accepted(entry, entry.check()))
+            progress(cid)
+        out.extend(check_ids([cid]))
     return out

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
 from ..core.atomic import strict_json
-from .common import console, out_path
+from .common import UsageError, console, out_path
 
 __all__ = [
     "STATUSES",
@@ -17,6 +18,7 @@ __all__ = [
     "cmd_docs",
     "cmd_prove",
     "cmd_verify",
+    "plain_claims",
 ]
 
 STATUSES = ("agrees", "qualified", "disagrees", "unverifiable")
@@ -27,29 +29,74 @@ def args_verify(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--markdown", action="store_true", help="print the Markdown report")
     p.add_argument(
+        "--id",
+        action="append",
+        default=None,
+        metavar="ID",
+        help="compute only this claim (repeatable); --list shows the identifiers",
+    )
+    p.add_argument(
         "--status",
         action="append",
         choices=STATUSES,
         default=None,
-        help="show only claims with this status (repeatable), e.g. --status disagrees",
+        help="show only claims with this status (repeatable), e.g. --status disagrees; "
+        "a status is known only once its claim is computed, so this computes every "
+        "claim (or those of --id)",
     )
+    p.add_argument(
+        "--format",
+        choices=("table", "plain"),
+        default=None,
+        help="table (the default on a terminal) or plain: one line per claim, id, status "
+        "and the start of the evidence (the default when stdout is not a terminal)",
+    )
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="processes to spread the claims over (default: one per usable core)",
+    )
+    p.add_argument("--list", action="store_true", help="list the claim identifiers and stop")
 
 
-def _checked_claims(quiet: bool) -> list:
+def _default_workers() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _checked_claims(args: argparse.Namespace) -> list:
     from ..claims import check_all
 
-    if quiet:
-        return check_all()
+    workers = _default_workers() if args.workers is None else args.workers
+    if args.json or args.markdown or not sys.stderr.isatty():
+        return check_all(ids=args.id, workers=workers)
     from rich.progress import Progress
 
     with Progress(transient=True, console=console(stderr=True)) as bar:
         task = bar.add_task("checking claims", total=None)
-        return check_all(progress=lambda cid: bar.update(task, description=cid))
+        return check_all(
+            progress=lambda cid: bar.update(task, description=cid), ids=args.id, workers=workers
+        )
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
-    """``verify``: every claim of the paper, recomputed independently."""
-    claims = _checked_claims(args.json or args.markdown)
+    """``verify``: every claim of the paper (or those of ``--id``), recomputed independently."""
+    from ..claims import UnknownClaimError, select_ids
+
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"cascade-theory verify: error: --workers {args.workers}: at least 1")
+    try:
+        selected = select_ids(args.id)  # before anything is computed
+    except UnknownClaimError as exc:
+        raise UsageError(f"cascade-theory verify: error: {exc}") from None
+    if args.list:
+        print("\n".join(selected))
+        return 0
+    claims = _checked_claims(args)
     summary = {s: sum(c.status == s for c in claims) for s in STATUSES}
     summary["total"] = len(claims)
     if args.status:
@@ -63,9 +110,40 @@ def cmd_verify(args: argparse.Namespace) -> int:
         if args.status:
             out["status_filter"] = list(args.status)
         print(strict_json(out, indent=1))
+    elif (args.format or ("table" if sys.stdout.isatty() else "plain")) == "plain":
+        sys.stdout.write(plain_claims(claims, summary))
     else:
         _print_claims(claims, summary)
     return 0
+
+
+def _summary_line(summary: dict) -> str:
+    return (
+        f"{summary['agrees']} agree, {summary['qualified']} hold with a qualification, "
+        f"{summary['disagrees']} disagree, "
+        f"{summary['unverifiable']} unverifiable, of {summary['total']} claims"
+    )
+
+
+def plain_claims(claims: list, summary: dict, width: int = 100) -> str:
+    """One line per claim (id, status, the start of the evidence), then the summary line.
+
+    Examples
+    --------
+    >>> from cascade_theory.claims import Claim, Status, Verdict
+    >>> v = Verdict(Status.AGREES, "", ("r",))
+    >>> c = Claim("x", "II", "s", None, "computed " * 20, v, "", "")
+    >>> print(plain_claims([c], {"agrees": 1, "qualified": 0, "disagrees": 0,
+    ...                          "unverifiable": 0, "total": 1}, width=30))
+    x                          agrees        computed computed com...
+    1 agree, 0 hold with a qualification, 0 disagree, 0 unverifiable, of 1 claims
+    """
+    lines = []
+    for c in claims:
+        text = " ".join(c.computed.split())
+        short = text if len(text) <= width else text[: width - 3].rstrip() + "..."
+        lines.append(f"{c.id:<26} {c.status:<13} {short}")
+    return "\n".join([*lines, _summary_line(summary)]) + "\n"
 
 
 def _print_claims(claims: list, summary: dict) -> None:
@@ -88,11 +166,7 @@ def _print_claims(claims: list, summary: dict) -> None:
             if c.status == status:
                 note = " (qualified)" if status == "qualified" else ""
                 out.print(f"[{tag}]{escape(c.id)}[/]{note}: {escape(c.explanation)}")
-    out.print(
-        f"{summary['agrees']} agree, {summary['qualified']} hold with a qualification, "
-        f"{summary['disagrees']} disagree, "
-        f"{summary['unverifiable']} unverifiable, of {summary['total']} claims"
-    )
+    out.print(_summary_line(summary))
 
 
 def args_prove(p: argparse.ArgumentParser) -> None:

@@ -1,0 +1,90 @@
+"""The ledger's checks spread over worker processes (``check_all(workers=...)``).
+
+Every check is a function of no arguments that computes its claim from
+scratch, so the checks are independent and any process may run any of them.
+Two things only are shared in one process: caches (the verified solutions of
+:func:`~cascade_theory.cooling.cutoff_d.solve_cutoff_d` serve three claims),
+and the start-up.  Claims that share a cache form one *batch* (:data:`BATCHES`),
+run in one worker; the batches are handed out longest first (:data:`COSTS`, a
+rough measured time of each check alone), so that the longest ones do not
+start last.  The result is the list of claims in ledger order, the same
+claims as one process computes.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+from .base import Claim, check_ids
+
+__all__ = ["BATCHES", "COSTS", "batches", "check_parallel"]
+
+BATCHES = (
+    # share the two verified solutions of solve_cutoff_d (lam = 1, r = 0, d = 2 and 3)
+    ("cooling-higher-d-haff", "cooling-higher-d-large-x", "cooling-higher-d-small-x"),
+)
+"""Claims run in one process because they share a cache."""
+
+COSTS = {  # seconds of the check alone, one core (measured under load; the order counts)
+    "cooling-higher-d-haff": 55.0,
+    "one-minus-phi-small-x": 21.0,
+    "sym-main-reduction": 19.0,
+    "outlook-viscoelastic": 14.0,
+    "haff-v0": 7.0,
+    "cutoff-lambda-trend": 6.0,
+    "cutoff-phi0": 5.0,
+    "lorentzian-fixed-point": 4.0,
+    "sym-haff-law": 3.6,
+    "cutoff-laplace": 2.9,
+    "sym-kappa-closed-form": 2.4,
+    "cooling-higher-d-large-x": 2.2,
+    "cooling-higher-d-small-x": 2.2,
+    "outlook-generalized-models": 1.9,
+    "rule-1d": 1.8,
+}
+"""Rough cost of the slow checks (the others take under 1.5 s): the order of the batches."""
+
+
+def batches(ids: Sequence[str]) -> list[tuple[str, ...]]:
+    """The selected ``ids`` cut into batches, costliest first.
+
+    Examples
+    --------
+    >>> batches(["rule-1d", "cooling-higher-d-small-x", "sigma-bounds"])
+    [('cooling-higher-d-small-x',), ('rule-1d',), ('sigma-bounds',)]
+    """
+    wanted, seen, out = set(ids), set(), []
+    for cid in ids:
+        if cid in seen:
+            continue
+        batch = next((b for b in BATCHES if cid in b), (cid,))
+        batch = tuple(c for c in batch if c in wanted)
+        seen.update(batch)
+        out.append(batch)
+    return sorted(out, key=lambda b: -sum(COSTS.get(c, 1.0) for c in b))
+
+
+def _context():
+    # fork: the workers inherit the imported package (no second start-up)
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("fork" if "fork" in methods else None)
+
+
+def check_parallel(
+    ids: Sequence[str], workers: int, progress: Callable[[str], None] | None = None
+) -> list[Claim]:
+    """Run the checks ``ids`` in ``workers`` processes; the claims in the order of ``ids``.
+
+    ``progress`` is called with each claim's identifier as it arrives.
+    """
+    done: dict[str, Claim] = {}
+    with ProcessPoolExecutor(max_workers=workers, mp_context=_context()) as pool:
+        futures = [pool.submit(check_ids, batch) for batch in batches(ids)]
+        for future in as_completed(futures):
+            for c in future.result():
+                done[c.id] = c
+                if progress is not None:
+                    progress(c.id)
+    return [done[cid] for cid in ids]
