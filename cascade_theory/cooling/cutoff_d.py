@@ -68,6 +68,7 @@ verified parameter grid are in docs/cooling.md.
 
 from __future__ import annotations
 
+import bisect
 import functools
 import itertools
 import math
@@ -317,6 +318,18 @@ def _interp(P: _Panel, u: np.ndarray) -> np.ndarray:
     return M
 
 
+def _reference_interp(t: np.ndarray, bary: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Barycentric interpolation matrix (len(x), n) on the reference nodes ``t``."""
+    diff = x[:, None] - t[None, :]
+    exact_hit = diff == 0
+    diff[exact_hit] = 1.0
+    M = bary[None, :] / diff
+    M /= M.sum(axis=1, keepdims=True)
+    rows = exact_hit.any(axis=1)
+    M[rows] = exact_hit[rows].astype(float)
+    return M
+
+
 # ----------------------------------------------------------------- assembly --
 def _uniform(lo: float, hi: float, width: float) -> list[float]:
     count = max(1, math.ceil((hi - lo) / width - 1e-9))
@@ -361,6 +374,13 @@ class _Grid:
             _panel(a, b, n, k < n_om) for k, (a, b) in enumerate(itertools.pairwise(edges))
         ]
         self.edges = edges
+        self.is_omega = np.array([P.omega for P in self.panels])
+        self.lo, self.half = edges[:-1], (edges[1:] - edges[:-1]) / 2
+        self.tref = -np.cos(np.pi * np.arange(n) / (n - 1))  # the panels' nodes on [-1, 1]
+        self.bary = self.panels[0].bary
+        self.edge_list, self.lo_list, self.half_list = (
+            a.tolist() for a in (edges, self.lo, self.half)
+        )
         self.offsets = np.arange(len(self.panels)) * n
         self.size = n * len(self.panels)
         # below the floor every alpha gain lands past Y, where omega = 1 exactly, so the
@@ -376,38 +396,37 @@ class _Grid:
 
         Beyond ``Y`` (and the short polynomial continuation) chi / envelope is
         frozen at its value at ``Y``: the weights there are below ``e^-30``.
+        All points at once: the panels share one reference rule on [-1, 1], and the
+        barycentric formula is invariant under each panel's affine map.
         """
         S = self.S
         scale = y_row**-S.rho if want_omega else 1.0
-        row = np.zeros(self.size)
-        const = 0.0
         u = np.log(z)
+        last = len(self.panels) - 1
         which = np.searchsorted(self.edges, u, side="right") - 1
-        which = np.clip(which, 0, len(self.panels))
+        which = np.clip(which, 0, last + 1)
         which[u <= self.edges[0]] = 0
+        beyond = u > self.edges[-1] + self.reach
+        inside = ~beyond  # a short polynomial continuation of the last panel past Y
+        k = np.minimum(which[inside], last)
+        zi, wi = z[inside], weights[inside]
+        om = self.is_omega[k]
+        if om.any() and not want_omega:  # pragma: no cover - arguments are >= y
+            raise AssertionError("a chi row reached the omega panel")
         sign = -1.0 if want_omega else 1.0
         shift = 0.0 if want_omega else -S.envelope(y_row)
-        for k, P in enumerate(self.panels):
-            sel = which == k
-            if k == len(self.panels) - 1:  # and a short polynomial continuation past Y
-                sel |= (u >= self.edges[-1]) & (u <= self.edges[-1] + self.reach)
-            if not sel.any():
-                continue
-            M = _interp(P, u[sel])
-            if P.omega:
-                if not want_omega:  # pragma: no cover - arguments are >= y
-                    raise AssertionError("a chi row reached the omega panel")
-                factor = weights[sel] * (z[sel] / y_row) ** S.rho
-            else:
-                factor = sign * scale * weights[sel] * np.exp(shift + S.envelope(z[sel]))
-                if want_omega:
-                    const += scale * weights[sel].sum()
-            row[self.offsets[k] : self.offsets[k] + len(P.nodes)] += factor @ M
-        beyond = u > self.edges[-1] + self.reach
+        factor = np.empty(zi.size)
+        factor[om] = wi[om] * (zi[om] / y_row) ** S.rho
+        chi = ~om
+        factor[chi] = sign * scale * wi[chi] * np.exp(shift + S.envelope(zi[chi]))
+        const = scale * wi[chi].sum() if want_omega else 0.0
+        M = _reference_interp(self.tref, self.bary, (u[inside] - self.lo[k]) / self.half[k] - 1)
+        idx = self.offsets[k][:, None] + np.arange(self.tref.size)[None, :]
+        row = np.bincount(idx.ravel(), (factor[:, None] * M).ravel(), minlength=self.size)
         if beyond.any():
             zb = z[beyond]
-            factor = np.exp(shift + S.envelope(zb))  # chi / envelope frozen at Y
-            row[-1] += sign * scale * np.sum(weights[beyond] * factor)
+            env = np.exp(shift + S.envelope(zb))  # chi / envelope frozen at Y
+            row[-1] += sign * scale * np.sum(weights[beyond] * env)
             if want_omega:
                 const += scale * weights[beyond].sum()
         return const, row
@@ -518,10 +537,15 @@ class CutoffSolution:
         u = math.log(y)
         if u > G.edges[-1] + G.reach:
             return False, math.log(self.values[-1])
-        k = int(np.clip(np.searchsorted(G.edges, u, side="right") - 1, 0, len(G.panels) - 1))
+        k = min(max(bisect.bisect_right(G.edge_list, u) - 1, 0), len(G.panels) - 1)
         P = G.panels[k]
-        row = _interp(P, np.array([u]))[0]
-        value = float(row @ self.values[G.offsets[k] : G.offsets[k] + P.nodes.size])
+        vals = self.values[G.offsets[k] : G.offsets[k] + P.nodes.size]
+        diff = (u - G.lo_list[k]) / G.half_list[k] - 1.0 - G.tref  # on the reference panel
+        if diff.all():
+            q = G.bary / diff
+            value = float(q @ vals / q.sum())
+        else:  # at a node
+            value = float(vals[int(np.argmin(np.abs(diff)))])
         return (True, value) if P.omega else (False, math.log(value))
 
     def _eval_du(self, y: float) -> tuple[bool, float, float]:
