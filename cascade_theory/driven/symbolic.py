@@ -572,8 +572,14 @@ def _main_reduction() -> Derivation:
     S = _sympy()
     a, b = S.symbols("a b", positive=True)
     x = S.Symbol("x", positive=True)
-    beta_int = S.integrate(x ** (a - 1) * (1 - x) ** (b - 1), (x, 0, 1), conds="none")
-    beta_ok = S.simplify(S.gammasimp(S.hyperexpand(beta_int)) - _beta_fn(a, b)) == 0
+    # sympy's Meijer-G definite integration (what integrate runs after its indefinite
+    # attempts, which took 30-60 s here); it returns the convergence condition, True for a, b > 0
+    from sympy.integrals.meijerint import meijerint_definite
+
+    beta_int, converges = meijerint_definite(x ** (a - 1) * (1 - x) ** (b - 1), x, 0, 1)
+    beta_ok = converges == S.true and (
+        S.simplify(S.gammasimp(S.hyperexpand(beta_int)) - _beta_fn(a, b)) == 0
+    )
     # Euler's integral, term by term: (1 - z mu)^(s/2) = sum_k binom(s/2, k) (-z mu)^k.
     k = S.Symbol("k", integer=True, nonnegative=True)
     s, c = S.symbols("s c", positive=True)
@@ -606,7 +612,8 @@ def _main_reduction() -> Derivation:
         "main-reduction",
         "V, Eqs. (g), (root), (main)",
         "The angular average of Eq. (root) equals the 2F1 form of Eq. (main).",
-        "Beta integral for the alpha and constant terms (sympy integrate); Euler's integral for "
+        "Beta integral for the alpha and constant terms (sympy, Meijer-G definite integration); "
+        "Euler's integral for "
         "the beta term, term by term: B(b+k, c-b)/B(b, c-b) = (b)_k/(c)_k and binom(s/2, k)(-1)^k "
         "= (-s/2)_k/k!, so C int mu^(b-1)(1-mu)^(c-b-1)(1-z mu)^(s/2) = 2F1(-s/2, b; c; z) with "
         "b = (lam+1)/2, c = (d+lam)/2, z = 1-p^2; the Beta ratio equals the printed Gamma "
