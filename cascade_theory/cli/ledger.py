@@ -236,7 +236,7 @@ def cmd_docs(args: argparse.Namespace) -> int:
 
     files = {
         Path("docs/api.md"): api_markdown(),
-        Path("docs/verification.md"): ledger_markdown(check_all()),
+        Path("docs/verification.md"): ledger_markdown(check_all(workers=_default_workers())),
     }
     if args.write:
         for path, text in files.items():
