@@ -110,7 +110,8 @@ def test_cli_piped_output_is_one_plain_line_per_claim():
 
 def test_cli_table_on_request():
     r = _cli("--id", "rule-1d", "--format", "table")
-    assert r.returncode == 0 and "┃" in r.stdout or "│" in r.stdout
+    assert r.returncode == 0, r.stderr
+    assert "┃" in r.stdout or "│" in r.stdout
 
 
 def test_cli_list_names_every_claim_without_computing():
@@ -133,8 +134,6 @@ def test_haff_outlook_claim_agrees_with_independent_c():
     assert c["status"] == "agrees"
     for d in (2, 3):
         beta = math.exp(math.lgamma(1) + math.lgamma((d - 1) / 2) - math.lgamma((d + 1) / 2))
-        beta_half = math.exp(
-            math.lgamma(0.5) + math.lgamma((d - 1) / 2) - math.lgamma(d / 2)
-        )
+        beta_half = math.exp(math.lgamma(0.5) + math.lgamma((d - 1) / 2) - math.lgamma(d / 2))
         expected = 0.5 * beta / beta_half
         assert f"d = {d}: c = {expected:.6g}" in c["computed"]

@@ -42,13 +42,13 @@ from .base import (
     Status,
     UnknownClaimError,
     Verdict,
-    check_all,
     check_ids,
     claim,
     claim_ids,
     rule,
     select_ids,
 )
+from .parallel import check_all
 from .render import ledger_markdown
 from .rules import printed_value_status
 

@@ -27,7 +27,6 @@ __all__ = [
     "Status",
     "UnknownClaimError",
     "Verdict",
-    "check_all",
     "check_ids",
     "claim",
     "claim_ids",
@@ -182,7 +181,7 @@ class Claim:
 
 
 class Ledger(list):
-    """The claims :func:`check_all` returns: a list, shown as a table in Jupyter.
+    """The claims :func:`~.parallel.check_all` returns: a list, shown as a table in Jupyter.
 
     Examples
     --------
@@ -305,7 +304,7 @@ def select_ids(ids: Iterable[str] | None = None) -> list[str]:
 def check_ids(ids: Iterable[str]) -> list[Claim]:
     """Run the checks of the claims ``ids`` (registered identifiers), in the order given.
 
-    Only these checks run.  This is the unit of work of :func:`check_all`'s worker processes.
+    Only these checks run: the unit of work of :func:`~.parallel.check_all`'s workers.
     """
     entries = {e.claim_id: e for e in _entries()}
     out = []
@@ -313,30 +312,4 @@ def check_ids(ids: Iterable[str]) -> list[Claim]:
         if cid not in entries:
             select_ids([cid])  # raises UnknownClaimError with close names
         out.append(_accepted(entries[cid], entries[cid].check()))
-    return out
-
-
-def check_all(
-    progress: Callable[[str], None] | None = None,
-    *,
-    ids: Iterable[str] | None = None,
-    workers: int = 1,
-) -> list[Claim]:
-    """Run the checks of the ledger (or only those of ``ids``) and return the claims in order.
-
-    ``ids`` selects before anything is computed (:func:`select_ids`).  ``workers > 1``
-    spreads the checks over that many processes (:mod:`.parallel`); the claims come
-    back in ledger order, each computed exactly as in one process.
-    """
-    chosen = select_ids(ids)
-    out = Ledger()  # a list that Jupyter shows as a table
-    if workers > 1 and len(chosen) > 1:
-        from .parallel import check_parallel
-
-        out.extend(check_parallel(chosen, workers, progress))
-        return out
-    for cid in chosen:
-        if progress is not None:
-            progress(cid)
-        out.extend(check_ids([cid]))
     return out

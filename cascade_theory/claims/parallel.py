@@ -1,4 +1,4 @@
-"""The ledger's checks spread over worker processes (``check_all(workers=...)``).
+"""Running the ledger: :func:`check_all`, in one process or spread over worker processes.
 
 Every check is a function of no arguments that computes its claim from
 scratch, so the checks are independent and any process may run any of them.
@@ -14,12 +14,12 @@ claims as one process computes.
 from __future__ import annotations
 
 import multiprocessing
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
-from .base import Claim, check_ids
+from .base import Claim, Ledger, check_ids, select_ids
 
-__all__ = ["BATCHES", "COSTS", "batches", "check_parallel"]
+__all__ = ["BATCHES", "COSTS", "batches", "check_all", "check_parallel"]
 
 BATCHES = (
     # share the two verified solutions of solve_cutoff_d (lam = 1, r = 0, d = 2 and 3)
@@ -88,3 +88,27 @@ def check_parallel(
                 if progress is not None:
                     progress(c.id)
     return [done[cid] for cid in ids]
+
+
+def check_all(
+    progress: Callable[[str], None] | None = None,
+    *,
+    ids: Iterable[str] | None = None,
+    workers: int = 1,
+) -> list[Claim]:
+    """Run the checks of the ledger (or only those of ``ids``) and return the claims in order.
+
+    ``ids`` selects before anything is computed (:func:`select_ids`).  ``workers > 1``
+    spreads the checks over that many processes (:func:`check_parallel`); the claims come
+    back in ledger order, each computed exactly as in one process.
+    """
+    chosen = select_ids(ids)
+    out = Ledger()  # a list that Jupyter shows as a table
+    if workers > 1 and len(chosen) > 1:
+        out.extend(check_parallel(chosen, workers, progress))
+        return out
+    for cid in chosen:
+        if progress is not None:
+            progress(cid)
+        out.extend(check_ids([cid]))
+    return out
