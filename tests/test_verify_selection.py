@@ -137,3 +137,22 @@ def test_haff_outlook_claim_agrees_with_independent_c():
         beta_half = math.exp(math.lgamma(0.5) + math.lgamma((d - 1) / 2) - math.lgamma(d / 2))
         expected = 0.5 * beta / beta_half
         assert f"d = {d}: c = {expected:.6g}" in c["computed"]
+
+
+def test_haff_v0_agrees_and_its_closed_form_matches_a_numerical_solution():
+    from scipy.integrate import solve_ivp
+
+    c = _status("haff-v0")
+    assert c["status"] == "agrees" and "-> -1/lambda" in c["computed"]
+    lam, k, a0 = 0.5, 1.3, 2.0  # dv/dt = -k v^(1 + lam), v(0) = a0, integrated numerically
+    ts = [0.5, 3.0, 20.0]
+    num = solve_ivp(lambda t, v: -k * v ** (1 + lam), (0, 20), [a0], t_eval=ts, rtol=1e-10)
+    for t, v in zip(ts, num.y[0], strict=True):
+        assert abs(v / (a0 * (1 + lam * k * a0**lam * t) ** (-1 / lam)) - 1) < 1e-7
+
+
+def test_main_reduction_still_proved():
+    # the Beta integral by Meijer-G integration: the identity B(a, b) = G(a)G(b)/G(a+b)
+    # is the classical one; the claim must still be proved (status agrees)
+    c = _status("sym-main-reduction")
+    assert c["status"] == "agrees" and "Meijer-G" in c["computed"]

@@ -40,19 +40,23 @@ def _haff_v0() -> Claim:
 
     t = S.Symbol("t", positive=True)
     c, lam, a0 = S.symbols("c lambda a_0", positive=True)
-    v = S.Function("v")
-    sol = S.dsolve(S.Eq(v(t).diff(t), -c * v(t) ** (1 + lam)), v(t), ics={v(0): a0})
-    late = S.limit(S.log(sol.rhs) / S.log(t), t, S.oo)
-    lam0 = S.limit(sol.rhs, lam, 0)
-    ok = S.simplify(late + 1 / lam) == 0 and S.simplify(lam0 - a0 * S.exp(-c * t)) == 0
+    # the closed form, checked by substitution: it solves the equation and the initial
+    # condition, and the solution is unique (the right side is Lipschitz for v0 > 0)
+    v0 = a0 * (1 + lam * c * a0**lam * t) ** (-1 / lam)
+    solves = S.simplify(v0.diff(t) + c * v0 ** (1 + lam)) == 0 and v0.subs(t, 0) == a0
+    late = S.limit(S.log(v0) / S.log(t), t, S.oo)
+    lam0 = S.limit(v0, lam, 0)
+    ok = solves and S.simplify(late + 1 / lam) == 0 and S.simplify(lam0 - a0 * S.exp(-c * t)) == 0
     return Claim(
         "haff-v0",
         "II, Eq. (haff)",
         "dv0/dt ~ -v0^(1+lam) gives Haff's law v0 ~ t^(-1/lam); exponential decay for lam = 0.",
         None,
-        f"dsolve: v0(t) = {sol.rhs}; d ln v0 / d ln t -> {late}; lam -> 0: {lam0}",
+        f"v0(t) = {v0} solves dv0/dt = -c v0^(1+lam), v0(0) = a_0 "
+        f"(substituted: {'residual 0' if solves else 'a residual'}); "
+        f"d ln v0 / d ln t -> {late}; lam -> 0: {lam0}",
         holds_status(bool(ok), "the solution does not decay as t^(-1/lam)"),
-        "sympy dsolve and limits",
+        "sympy: the closed form checked by substitution (unique solution), limits",
         "Dimensional analysis (collision rate ~ v0^lam ~ 1/t) gives the same exponent.",
     )
 
