@@ -761,14 +761,9 @@ def _haff() -> Derivation:
     c, lam, V0 = S.symbols("c lambda V_0", positive=True)
     V = S.Function("V")
     ode = S.Eq(V(t).diff(t), -c * V(t) ** (1 + lam))  # Eq. (Vhaff)
-    sol = S.dsolve(ode, V(t), ics={V(0): V0})
-    sols = sol if isinstance(sol, list) else [sol]
     printed = (V0**lam / (1 + c * lam * V0**lam * t)) ** (1 / lam)  # Eq. (decaysoln)
-    same = any(
-        S.simplify(S.powsimp(S.powdenest(s.rhs / printed, force=True), force=True)) == 1
-        or S.simplify(S.log(s.rhs) - S.log(printed)) == 0
-        for s in sols
-    )
+    # substitution (no dsolve): a solution of the ODE with V(0) = V_0 is the solution,
+    # the right side being Lipschitz in V for V > 0 (Picard-Lindeloef)
     ode_ok = S.checkodesol(ode, S.Eq(V(t), printed))[0]
     ic_ok = S.simplify(printed.subs(t, 0) - V0) == 0
     limit0 = S.limit(printed, lam, 0)
@@ -779,13 +774,14 @@ def _haff() -> Derivation:
     d, sig, Vs = S.symbols("d sigma V", positive=True)
     rate = S.powsimp(Vs ** (d + 2 + lam - sig) / Vs ** (d + 1 - sig), force=True)
     dedt_ok = S.simplify(rate - Vs ** (1 + lam)) == 0
-    ok = same and ode_ok and ic_ok and limit_ok and dedt_ok and late_ok
+    ok = ode_ok and ic_ok and limit_ok and dedt_ok and late_ok
     return Derivation(
         "haff-law",
         "VII, Eqs. (dedt), (Vhaff), (decaysoln)",
         "dV/dt = -c V^(1+lam), solved by V(t) = [V(0)^lam / (1 + c lam V(0)^lam t)]^(1/lam).",
-        f"Eq. (dedt) with the dissipation rate gives dV/dt ~ -V^(1+lam); sympy's dsolve gives "
-        f"{sols[0].rhs}, equal to Eq. (decaysoln), which satisfies the ODE and V(0) = V_0. "
+        "Eq. (dedt) with the dissipation rate gives dV/dt ~ -V^(1+lam); Eq. (decaysoln) "
+        "satisfies the ODE (sympy checkodesol) and V(0) = V_0, so it is the solution (the "
+        "right side is Lipschitz in V for V > 0). "
         f"As lam -> 0 it tends to {limit0} (exponential decay of Maxwell molecules); at late "
         "times V ~ (c lam)^(-1/lam) t^(-1/lam), whatever V(0) (Haff's law, Eq. (haff)).",
         _status(ok),
