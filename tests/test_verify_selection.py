@@ -96,8 +96,14 @@ def test_cli_unknown_id_exits_2_with_one_line_naming_close_ids():
     assert len(lines) == 1 and "sigma-bound" in lines[0] and "sigma-bounds" in lines[0]
 
 
-def test_cli_piped_output_is_one_plain_line_per_claim():
-    r = _cli("--id", "rule-1d", "--id", "sigma-bounds")
+def test_cli_piped_table_says_which_flag_gives_the_plain_format():
+    r = _cli("--id", "rule-1d")
+    assert r.returncode == 0, r.stderr
+    assert "│" in r.stdout and "--format plain" in r.stderr
+
+
+def test_cli_plain_format_is_one_line_per_claim():
+    r = _cli("--id", "rule-1d", "--id", "sigma-bounds", "--format", "plain")
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert len(lines) == 3, r.stdout  # two claims and the summary
@@ -106,12 +112,13 @@ def test_cli_piped_output_is_one_plain_line_per_claim():
     assert lines[2].endswith("of 2 claims")
     assert all(len(line) <= 160 for line in lines)
     assert not any(ch in r.stdout for ch in "┃│━─")  # no table rules
+    assert r.stderr == ""
 
 
-def test_cli_table_on_request():
+def test_cli_table_on_request_without_the_hint():
     r = _cli("--id", "rule-1d", "--format", "table")
     assert r.returncode == 0, r.stderr
-    assert "┃" in r.stdout or "│" in r.stdout
+    assert "│" in r.stdout and r.stderr == ""
 
 
 def test_cli_list_names_every_claim_without_computing():

@@ -48,8 +48,8 @@ def args_verify(p: argparse.ArgumentParser) -> None:
         "--format",
         choices=("table", "plain"),
         default=None,
-        help="table (the default on a terminal) or plain: one line per claim, id, status "
-        "and the start of the evidence (the default when stdout is not a terminal)",
+        help="table (the default) or plain: one line per claim, id, status and the start "
+        "of the evidence (for pipes and scripts; --json gives everything)",
     )
     p.add_argument(
         "--workers",
@@ -110,11 +110,16 @@ def cmd_verify(args: argparse.Namespace) -> int:
         if args.status:
             out["status_filter"] = list(args.status)
         print(strict_json(out, indent=1))
-    elif (args.format or ("table" if sys.stdout.isatty() else "plain")) == "plain":
+    elif args.format == "plain":
         sys.stdout.write(plain_claims(claims, summary))
     else:
         _print_claims(claims, summary)
+        if args.format is None and not sys.stdout.isatty():
+            print(_PLAIN_HINT, file=sys.stderr)
     return 0
+
+
+_PLAIN_HINT = "cascade-theory: piped: `verify --format plain` prints one line per claim"
 
 
 def _summary_line(summary: dict) -> str:
