@@ -153,7 +153,9 @@ def test_haff_v0_agrees_and_its_closed_form_matches_a_numerical_solution():
     assert c["status"] == "agrees" and "-> -1/lambda" in c["computed"]
     lam, k, a0 = 0.5, 1.3, 2.0  # dv/dt = -k v^(1 + lam), v(0) = a0, integrated numerically
     ts = [0.5, 3.0, 20.0]
-    num = solve_ivp(lambda t, v: -k * v ** (1 + lam), (0, 20), [a0], t_eval=ts, rtol=1e-10)
+    num = solve_ivp(
+        lambda t, v: -k * v ** (1 + lam), (0, 20), [a0], t_eval=ts, rtol=1e-11, atol=1e-14
+    )
     for t, v in zip(ts, num.y[0], strict=True):
         assert abs(v / (a0 * (1 + lam * k * a0**lam * t) ** (-1 / lam)) - 1) < 1e-7
 
