@@ -27,7 +27,7 @@ BATCHES = (
 )
 """Claims run in one process because they share a cache."""
 
-COSTS = {  # seconds of the check alone, one core (measured under load; the order counts)
+COSTS = {  # seconds of each check alone, one loaded core, before the speed-ups of issue 27
     "cooling-higher-d-haff": 55.0,
     "one-minus-phi-small-x": 21.0,
     "sym-main-reduction": 19.0,
