@@ -8,9 +8,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -18,19 +15,7 @@ import pytest
 from cascade_theory.claims import Claim, Status, Verdict, base, check_all, claim_ids, select_ids
 from cascade_theory.claims.parallel import BATCHES, COSTS, batches
 
-ROOT = Path(__file__).resolve().parent.parent
-
-
-def _cli(*args: str) -> subprocess.CompletedProcess:
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    return subprocess.run(
-        [sys.executable, "-m", "cascade_theory", "verify", *args],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        env=env,
-        timeout=600,
-    )
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture
@@ -89,21 +74,21 @@ def test_select_ids_is_ledger_ordered_and_deduplicated():
 
 
 # ------------------------------------------------------------------- the CLI --
-def test_cli_unknown_id_exits_2_with_one_line_naming_close_ids():
-    r = _cli("--id", "sigma-bound")
+def test_cli_unknown_id_exits_2_with_one_line_naming_close_ids(cli):
+    r = cli.run("verify", "--id", "sigma-bound")
     assert r.returncode == 2 and r.stdout == ""
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "sigma-bound" in lines[0] and "sigma-bounds" in lines[0]
 
 
-def test_cli_piped_table_says_which_flag_gives_the_plain_format():
-    r = _cli("--id", "rule-1d")
+def test_cli_piped_table_says_which_flag_gives_the_plain_format(cli):
+    r = cli.run("verify", "--id", "rule-1d")
     assert r.returncode == 0, r.stderr
     assert "│" in r.stdout and "--format plain" in r.stderr
 
 
-def test_cli_plain_format_is_one_line_per_claim():
-    r = _cli("--id", "rule-1d", "--id", "sigma-bounds", "--format", "plain")
+def test_cli_plain_format_is_one_line_per_claim(cli):
+    r = cli.run("verify", "--id", "rule-1d", "--id", "sigma-bounds", "--format", "plain")
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert len(lines) == 3, r.stdout  # two claims and the summary
@@ -115,20 +100,20 @@ def test_cli_plain_format_is_one_line_per_claim():
     assert r.stderr == ""
 
 
-def test_cli_table_on_request_without_the_hint():
-    r = _cli("--id", "rule-1d", "--format", "table")
+def test_cli_table_on_request_without_the_hint(cli):
+    r = cli.run("verify", "--id", "rule-1d", "--format", "table")
     assert r.returncode == 0, r.stderr
     assert "│" in r.stdout and r.stderr == ""
 
 
-def test_cli_list_names_every_claim_without_computing():
-    r = _cli("--list")
+def test_cli_list_names_every_claim_without_computing(cli):
+    r = cli.run("verify", "--list")
     assert r.returncode == 0 and r.stdout.split() == claim_ids()
 
 
 # --------------------------------------------- the claims that were sped up --
-def _status(cid: str) -> dict:
-    r = _cli("--id", cid, "--json")
+def _status(cli, cid: str) -> dict:
+    r = cli.run("verify", "--id", cid, "--json")
     assert r.returncode == 0, r.stderr
     (c,) = json.loads(r.stdout)["claims"]
     return c
