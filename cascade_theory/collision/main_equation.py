@@ -215,7 +215,8 @@ class MainEquation:
 
         From ``ARB_FROM`` digits on, Arb's 2F1 (faster than mpmath's there) with
         its ball radius checked against ``10^-dps``; mpmath's otherwise, or when
-        the ball is too wide (``c - a - b`` near an integer).
+        the ball is too wide (``c - a - b`` near an integer); Arb's again where
+        mpmath's series does not converge (``c = (d + lam)/2`` beyond about 1e6).
         """
         if (dps >= ARB_FROM or self.series) and not self.one_d:
             ball = self._ball(s, dps)
@@ -223,7 +224,16 @@ class MainEquation:
                 with mpmath.workdps(dps + self.extra):
                     return arb_to_mpf(ball.mid())
         with mpmath.workdps(dps + self.extra):
-            return self.value_mp(mpmath.mpf(s))
+            try:
+                return self.value_mp(mpmath.mpf(s))
+            except mpmath.libmp.NoConvergence:  # mpmath's 2F1 at large c (1e6 < d < 1e16)
+                ball = None if self.one_d else self._ball(s, dps)
+                if ball is None:
+                    raise VerificationError(
+                        f"G({mpmath.nstr(s, 8)}) of {self.P!r}: neither mpmath's 2F1 "
+                        f"nor Arb's reaches {dps} digits"
+                    ) from None
+                return arb_to_mpf(ball.mid())
 
     def value_mp(self, s: mpmath.mpf) -> mpmath.mpf:
         """G(s) by mpmath at the current mpmath precision (no guard digits added)."""
@@ -358,9 +368,12 @@ class MainEquation:
             lr = math.lgamma((s + lam + 1) / 2) - math.lgamma((s + lam + d) / 2) + lg
             return math.exp(s * math.log(q) + lr) + F - 1  # Eq. (main) in double precision
 
-        root = _float_bracket(G)
-        if root is None:
-            root = _float_bracket(lambda s: float(self.mp(mpmath.mpf(s), 15)))
+        try:
+            root = _float_bracket(G)
+            if root is None:
+                root = _float_bracket(lambda s: float(self.mp(mpmath.mpf(s), 15)))
+        except mpmath.libmp.NoConvergence:  # mpmath's 2F1 series at large c (d ~ 1e7): no start
+            return None
         if root is None:
             return None
         h = 1e-5
