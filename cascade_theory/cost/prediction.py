@@ -540,9 +540,21 @@ def _table_seconds(laws: CostLaws, params: dict, factor: float) -> float:
     return points * per_point / workers + start
 
 
+_GAS_KERNEL = ("gas", "hcs", "crossover")
+"""Engines that run the gas DSMC kernel: their work and rate are the gas's."""
+
+
 def _scene_work(scene) -> float:
-    """Units of work of a scene: particles x duration (gas), lines (cascade), duration (bins)."""
-    if scene.engine == "gas":
+    """Units of work of a scene: particles x duration (gas, hcs, crossover), lines, duration (bins).
+
+    Examples
+    --------
+    >>> from cascade_theory.sim.scene import scene_from_dict
+    >>> _scene_work(scene_from_dict({"scene": {"engine": "hcs", "d": 3, "particles": 1000,
+    ...                                        "duration": 10.0}}))
+    10000.0
+    """
+    if scene.engine in _GAS_KERNEL:
         return float(scene.particles) * scene.duration
     if scene.engine == "cascade":
         return float(scene.lines)
@@ -584,7 +596,8 @@ def _scene_seconds(laws: CostLaws, scene, factor: float) -> float:
             return reference.typical_seconds * _scene_work(scene) / _scene_work(reference)
     if scene.typical_seconds is not None:
         return float(scene.typical_seconds)
-    return laws.rates[f"sim_{scene.engine}"] * _scene_work(scene)
+    rate = "sim_gas" if scene.engine in _GAS_KERNEL else f"sim_{scene.engine}"
+    return laws.rates[rate] * _scene_work(scene)  # a user's scene: the engine's measured rate
 
 
 def _simulate_seconds(laws: CostLaws, params: dict, factor: float) -> float:
