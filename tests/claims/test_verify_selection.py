@@ -119,10 +119,10 @@ def _status(cli, cid: str) -> dict:
     return c
 
 
-def test_haff_outlook_claim_agrees_with_independent_c():
+def test_haff_outlook_claim_agrees_with_independent_c(cli):
     # lam c / <mu^(lam/2)> = 2^-lam (docs/cooling.md): for lam = 1, r = 0 in d dimensions
     # <mu^(1/2)> = B(1, (d-1)/2) / B(1/2, (d-1)/2) over Eq. (g); c = <mu^(1/2)> / 2
-    c = _status("cooling-higher-d-haff")
+    c = _status(cli, "cooling-higher-d-haff")
     assert c["status"] == "agrees"
     for d in (2, 3):
         beta = math.exp(math.lgamma(1) + math.lgamma((d - 1) / 2) - math.lgamma((d + 1) / 2))
@@ -131,10 +131,10 @@ def test_haff_outlook_claim_agrees_with_independent_c():
         assert f"d = {d}: c = {expected:.6g}" in c["computed"]
 
 
-def test_haff_v0_agrees_and_its_closed_form_matches_a_numerical_solution():
+def test_haff_v0_agrees_and_its_closed_form_matches_a_numerical_solution(cli):
     from scipy.integrate import solve_ivp
 
-    c = _status("haff-v0")
+    c = _status(cli, "haff-v0")
     assert c["status"] == "agrees" and "-> -1/lambda" in c["computed"]
     lam, k, a0 = 0.5, 1.3, 2.0  # dv/dt = -k v^(1 + lam), v(0) = a0, integrated numerically
     ts = [0.5, 3.0, 20.0]
@@ -145,8 +145,8 @@ def test_haff_v0_agrees_and_its_closed_form_matches_a_numerical_solution():
         assert abs(v / (a0 * (1 + lam * k * a0**lam * t) ** (-1 / lam)) - 1) < 1e-7
 
 
-def test_main_reduction_still_proved():
+def test_main_reduction_still_proved(cli):
     # the Beta integral by Meijer-G integration: the identity B(a, b) = G(a)G(b)/G(a+b)
     # is the classical one; the claim must still be proved (status agrees)
-    c = _status("sym-main-reduction")
+    c = _status(cli, "sym-main-reduction")
     assert c["status"] == "agrees" and "Meijer-G" in c["computed"]
