@@ -95,7 +95,7 @@ elif mode == "mc":  # Monte Carlo bins: the n-th kernel call
     bins.monte_carlo_step = after(n, bins.monte_carlo_step)
 elif mode == "scan-engine":  # inside the gas engine's loop, in the n-th run of the scan
     runs, steps = [0], [0]
-    real_run, real_until = gas.run, gas.run_gas_until
+    real_run, real_until = gas.run, gas.runner.run_gas_until  # the engine calls its own name
     def counted(*a, **k):
         runs[0] += 1
         return real_run(*a, **k)
@@ -104,7 +104,7 @@ elif mode == "scan-engine":  # inside the gas engine's loop, in the n-th run of 
         if steps[0] == 3:  # the run's warm-up, its first checkpoint, then SIGINT
             sigint()
         return real_until(*a, **k)
-    gas.run, gas.run_gas_until = counted, until
+    gas.run, gas.runner.run_gas_until = counted, until
 elif mode == "scan-setup":  # while the n-th run's scene is being built (outside the engine)
     run.scene_from_dict = after(n, run.scene_from_dict)
 sys.exit(cli.main(sys.argv[3:]))

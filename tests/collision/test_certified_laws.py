@@ -242,7 +242,7 @@ def test_cli_finite_law_certified(cli):
     )  # fmt: skip
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
-    assert data["engine"]["weights"] == ["1/4", "3/4"]
+    assert data["model"]["weights"] == ["1/4", "3/4"]
     with mpmath.workdps(30):
         lower, upper = mpmath.mpf(data["lower"]), mpmath.mpf(data["upper"])
         # 0.25 G(0.2) + 0.75 G(0.8) = 0 solved here with Eq. (main) typed out (g_at_r)
