@@ -61,7 +61,7 @@ def interrupt(cli, args, wait):
     ("args", "message"),
     [
         (["verify"], "cascade-theory: interrupted\n"),
-        (["simulate", "cascade-3d-hard-spheres"], None),
+        (["simulate", "cascade-3d-viscoelastic"], None),  # 28 s: still running after 8 s
     ],
 )
 def test_interrupted_has_no_empty_line_before_it(cli, args, message):
@@ -72,7 +72,7 @@ def test_interrupted_has_no_empty_line_before_it(cli, args, message):
         assert err == message
     else:  # simulate prints its partial result, then says so on stderr
         assert err == "cascade-theory: interrupted; the results above are partial\n", repr(err)
-        assert out.startswith("scene cascade-3d-hard-spheres (cascade)")
+        assert out.startswith("scene cascade-3d-viscoelastic (cascade)")
 
 
 def test_mixture_panels_have_legends():
