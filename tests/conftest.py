@@ -94,6 +94,30 @@ class CLI:
             **kwargs,
         )
 
+    @staticmethod
+    def wait_cpu(proc, seconds, timeout=300):
+        """Wait until ``proc`` and its live children have used ``seconds`` of CPU time.
+
+        A wall-clock wait would measure the machine's load as well: under CI's load a child
+        may not yet have imported the package after 8 s, so a test that must interrupt a run
+        in progress waits for the run's CPU (user + system, read from /proc) instead.
+        """
+        tick = os.sysconf("SC_CLK_TCK")
+
+        def cpu(pid):
+            try:
+                stat = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+                kids = Path(f"/proc/{pid}/task/{pid}/children").read_text().split()
+            except (FileNotFoundError, ProcessLookupError):
+                return 0.0
+            return (int(stat[11]) + int(stat[12])) / tick + sum(cpu(int(k)) for k in kids)
+
+        start = time.monotonic()
+        while cpu(proc.pid) < seconds:
+            assert proc.poll() is None, proc.communicate()
+            assert time.monotonic() - start < timeout, f"the child used < {seconds} s of CPU"
+            time.sleep(0.1)
+
     def call(self, *args):
         from cascade_theory.cli import main
 

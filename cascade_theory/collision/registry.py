@@ -96,6 +96,7 @@ def register_law(name: str, factory: Callable) -> None:
 
     Examples
     --------
+    >>> from cascade_theory.collision import PointLaw, model_from_options, unregister_law
     >>> register_law("point", PointLaw)
     >>> model_from_options(3, 1, "point:0.5").text()
     'd=3 lam=1 r=1/2'

@@ -751,6 +751,7 @@ def restitution_model(d: object, lam: object, law: object) -> CollisionModel:
 
     Examples
     --------
+    >>> from cascade_theory.collision.restitution import BetaLaw, FiniteLaw, ViscoelasticLaw
     >>> restitution_model(3, 1, PointLaw("0.5"))
     PaperModel(d=3, lam=1, r=1/2)
     >>> restitution_model(3, 1, BetaLaw(2, 3)).name

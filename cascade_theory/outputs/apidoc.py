@@ -61,6 +61,7 @@ def api_markdown() -> str:
         ">>> import numpy as np",
         ">>> from fractions import Fraction",
         *[f">>> from {m} import *" for m in API],
+        ">>> from cascade_theory.collision import *  # the laws the models' examples build",
         "",
         "```",
         "",

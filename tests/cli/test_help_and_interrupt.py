@@ -47,10 +47,10 @@ def test_r_help_follows_the_registry():
     assert "rampxxvii" not in law_spellings()
 
 
-def interrupt(cli, args, wait):
-    """Start the CLI, wait, send SIGINT; (exit status, stdout, stderr, seconds to act)."""
+def interrupt(cli, args, cpu):
+    """Start the CLI, wait for ``cpu`` s of its CPU time, SIGINT; (status, out, err, seconds)."""
     p = cli.popen(*args)
-    time.sleep(wait)
+    cli.wait_cpu(p, cpu)
     sent = time.monotonic()
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=120)
@@ -61,11 +61,11 @@ def interrupt(cli, args, wait):
     ("args", "message"),
     [
         (["verify"], "cascade-theory: interrupted\n"),
-        (["simulate", "cascade-3d-viscoelastic"], None),  # 28 s: still running after 8 s
+        (["simulate", "cascade-3d-viscoelastic"], None),  # 28 s: still running after 5 s
     ],
 )
 def test_interrupted_has_no_empty_line_before_it(cli, args, message):
-    status, out, err, _ = interrupt(cli, args, wait=8)
+    status, out, err, _ = interrupt(cli, args, cpu=5)  # the import is < 1 s of CPU
     assert status == 130, (status, err)
     assert not err.startswith("\n") and "\n\n" not in err, repr(err)
     if message is not None:

@@ -290,7 +290,7 @@ def test_certified_sigma_lists_mixing_models_and_lam(cli):
     lines = res.stdout.splitlines()
     assert len(lines) == 2
     for line, lam in zip(lines, ("-0.5", "1"), strict=True):
-        lower, upper = line.split("certified [")[1].rstrip("]").split(", ")
+        lower, upper = line.split("certified [")[1].split("]")[0].split(", ")
         reference = root_by_quadrature(3, lam, [("0.5", 1)], guess=4.5, dps=25)
         assert mpmath.mpf(lower) <= reference <= mpmath.mpf(upper)
 

@@ -85,7 +85,7 @@ def test_every_model_class_names_a_calibrated_path():
 
 
 def test_the_cost_model_asks_the_model_and_never_checks_its_class():
-    tree = ast.parse((ROOT / "cascade_theory" / "cost.py").read_text("utf-8"))
+    tree = ast.parse((ROOT / "cascade_theory" / "cost" / "prediction.py").read_text("utf-8"))
     for node in ast.walk(tree):
         if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "isinstance":
             names = ast.unparse(node.args[1])
