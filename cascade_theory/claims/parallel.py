@@ -13,10 +13,10 @@ claims as one process computes.
 
 from __future__ import annotations
 
-import multiprocessing
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 
+from ..driven.sweep import local_pool, stop_pool
 from .base import Claim, Ledger, check_ids, select_ids
 
 __all__ = ["BATCHES", "COSTS", "batches", "check_all", "check_parallel"]
@@ -66,27 +66,27 @@ def batches(ids: Sequence[str]) -> list[tuple[str, ...]]:
     return sorted(out, key=lambda b: -sum(COSTS.get(c, 1.0) for c in b))
 
 
-def _context():
-    # fork: the workers inherit the imported package (no second start-up)
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("fork" if "fork" in methods else None)
-
-
 def check_parallel(
     ids: Sequence[str], workers: int, progress: Callable[[str], None] | None = None
 ) -> list[Claim]:
     """Run the checks ``ids`` in ``workers`` processes; the claims in the order of ``ids``.
 
-    ``progress`` is called with each claim's identifier as it arrives.
+    ``progress`` is called with each claim's identifier as it arrives.  On Ctrl-C (or any
+    exception) the workers are terminated at once: nothing waits for a running check.
     """
     done: dict[str, Claim] = {}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=_context()) as pool:
+    pool = local_pool(workers)  # forked workers that leave Ctrl-C to this process
+    try:
         futures = [pool.submit(check_ids, batch) for batch in batches(ids)]
         for future in as_completed(futures):
             for c in future.result():
                 done[c.id] = c
                 if progress is not None:
                     progress(c.id)
+    except BaseException:
+        stop_pool(pool)
+        raise
+    pool.shutdown()
     return [done[cid] for cid in ids]
 
 

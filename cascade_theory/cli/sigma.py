@@ -197,9 +197,24 @@ def _print(result, args: argparse.Namespace, *, single: bool) -> None:
         print("\n".join(result.lines(single=single)))
 
 
+CHILD_SECONDS = 1.0
+"""A point predicted to take longer runs in a child process, so Ctrl-C acts at once (the
+fork costs milliseconds; flint's 2F1 keeps Python's lock for seconds at high digits)."""
+
+
+def _sigma_point(shown, model, digits: int, certified: bool, seconds: float):
+    from ..driven.result import sigma_point
+    from ..driven.sweep import run_in_child
+
+    if seconds is not None and seconds >= CHILD_SECONDS:
+        return run_in_child(
+            sigma_point, shown, model, digits, certified=certified, predicted_seconds=seconds
+        )
+    return sigma_point(shown, model, digits, certified=certified, predicted_seconds=seconds)
+
+
 def cmd_sigma(args: argparse.Namespace) -> int:
     """``sigma``: one result per point, in the order of the lists."""
-    from ..driven.result import sigma_point
 
     digits = digits_arg(args.digits)
     models = option_models(args)
@@ -207,9 +222,7 @@ def cmd_sigma(args: argparse.Namespace) -> int:
         predicted = models_budget(args, models, digits, "sigma")
         for (shown, model), seconds in zip(models, predicted, strict=True):
             with predicted_bar(seconds, "sigma"):
-                res = sigma_point(
-                    shown, model, digits, certified=args.certified, predicted_seconds=seconds
-                )
+                res = _sigma_point(shown, model, digits, args.certified, seconds)
             _print(res, args, single=len(models) == 1)
         return 0
     axes = [axis(t, n) for t, n in ((args.d, "d"), (args.lam, "lam"), (args.r, "r"))]
@@ -220,8 +233,6 @@ def cmd_sigma(args: argparse.Namespace) -> int:
     each = _sigma_budget(args, len(points), digits)
     for (d, lam, r), P in zip(points, checked, strict=True):
         with predicted_bar(each, "sigma"):
-            res = sigma_point(
-                (d[0], lam[0], r[0]), P, digits, certified=args.certified, predicted_seconds=each
-            )
+            res = _sigma_point((d[0], lam[0], r[0]), P, digits, args.certified, each)
         _print(res, args, single=len(points) == 1)
     return 0

@@ -21,6 +21,7 @@ from .common import (
     digits_arg,
     fewer_digits,
     int_arg,
+    law_spellings,
     max_seconds,
     out_path,
     progress_bar,
@@ -39,7 +40,7 @@ def args_table(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--r",
         default=None,
-        help="list and/or ranges, e.g. 0:0.9:0.1 or 1-1e-50; or uniform:LO:HI, beta:A:B",
+        help="list and/or ranges, e.g. 0:0.9:0.1 or 1-1e-50; or a random r: " + law_spellings(),
     )
     p.add_argument(
         "--digits", default=None, help="significant digits (default 15; 20 with --binary-mixtures)"

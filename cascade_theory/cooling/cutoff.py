@@ -127,18 +127,20 @@ def lam_ln2(lam: Fraction):
 
 
 def log_qq_inf(t):
-    """Ln (q; q)_oo for q = e^-t by the modular transformation (at the current precision)."""
-    four_pi2_t = 4 * mpmath.pi**2 / t
-    total = mpmath.mpf(0)
-    k = 1
+    """Ln (q; q)_oo for q = e^-t by the modular transformation (at the current precision).
+
+    The transformed product ``prod (1 - E^k)``, ``E = exp(-4 pi^2/t)``, is accumulated
+    as ``1 + S`` (``S <- S - E^k (1 + S)``, the powers by multiplication), so one
+    ``log1p`` replaces a logarithm and an exponential per factor.
+    """
+    E = mpmath.exp(-4 * mpmath.pi**2 / t)
     eps = mpmath.mpf(2) ** (-mpmath.mp.prec - 10)
-    while True:
-        term = mpmath.exp(-k * four_pi2_t)
-        if term < eps:
-            break
-        total += mpmath.log1p(-term)
-        k += 1
-    return mpmath.log(2 * mpmath.pi / t) / 2 - mpmath.pi**2 / (6 * t) + t / 24 + total
+    S = mpmath.mpf(0)  # prod_(k >= 1) (1 - E^k) - 1
+    term = E
+    while term >= eps:
+        S -= term * (1 + S)
+        term *= E
+    return mpmath.log(2 * mpmath.pi / t) / 2 - mpmath.pi**2 / (6 * t) + t / 24 + mpmath.log1p(S)
 
 
 def _two_precisions(fn, digits: int, name: str, extra: int = 0) -> mpmath.mpf:
@@ -164,15 +166,23 @@ def qq_infinity(lam: object, *, digits: int = 30) -> mpmath.mpf:
 
 
 def _a_coefficients(lam: Fraction, n_max: int):
-    """a_1..a_n_max at the current precision, from the cancellation-free product form."""
-    t = lam_ln2(lam)
-    log_qq = log_qq_inf(t)
+    """a_1..a_n_max at the current precision, from the cancellation-free product form.
+
+    ``|a_n| = q^(n(n-1)/2) / [(q; q)_(n-1) (q; q)_oo]`` (Eq. (an-g)) with every factor
+    positive: the powers of ``q`` and the partial products are carried from ``n - 1`` to
+    ``n`` by one multiplication each (a relative rounding of about ``n`` units, which the
+    guard digits and the second precision of the callers cover).
+    """
+    q = mpmath.mpf(2) ** (-to_mpf(lam))  # q = 2^-lam (exact for lam = 1)
+    inv_qq = mpmath.exp(-log_qq_inf(lam_ln2(lam)))  # 1/(q; q)_oo
     out = []
-    log_partial = mpmath.mpf(0)  # ln (q; q)_(n-1)
+    q_k, tri, partial = mpmath.mpf(1), mpmath.mpf(1), mpmath.mpf(1)
     for n in range(1, n_max + 1):
-        if n > 1:
-            log_partial += mpmath.log(-mpmath.expm1(-(n - 1) * t))
-        magnitude = mpmath.exp(-t * n * (n - 1) / 2 - log_partial - log_qq)  # Eq. (an-g)
+        if n > 1:  # k = n - 1: q^k, q^(n(n-1)/2) = prod q^k, (q; q)_(n-1) = prod (1 - q^k)
+            q_k *= q
+            tri *= q_k
+            partial *= 1 - q_k
+        magnitude = tri * inv_qq / partial  # Eq. (an-g)
         out.append(magnitude if n % 2 else -magnitude)
     return out
 

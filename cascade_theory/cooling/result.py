@@ -374,7 +374,12 @@ def phi_result(
 
 @dataclass(frozen=True)
 class AnResult:
-    """The coefficient ``a_n`` of phi (Eq. (an-g)) with its method, bound and cost."""
+    """The coefficient ``a_n`` of phi (Eq. (an-g)) with its method, bound and cost.
+
+    For the asymptotic method, ``error_bound`` bounds ``|exact - a_n|`` and
+    ``relative_error_bound`` bounds ``|exact - a_n| / |a_n|``, both for ``a_n`` as
+    printed (its rounding to the digits shown included).
+    """
 
     n: int
     lam: str
@@ -404,7 +409,7 @@ class AnResult:
             return [head]
         return [
             f"{head}  (asymptotic, {self.method_detail}; |error| <= {self.error_bound}, "
-            f"relative {self.relative_error_bound:.2g} before rounding)"
+            f"relative {self.relative_error_bound:.2g} in a_n as printed)"
         ]
 
     def _repr_html_(self) -> str:
@@ -434,5 +439,5 @@ def a_n_point(n: int, lam: str, digits: int, method: str, predicted: float | Non
     seconds = time.perf_counter() - start
     return AnResult(
         n, str(lam), digits, text, "asymptotic", predicted, seconds, bound,
-        res.relative_bound, res.method,
+        printed_relative_bound(text, bound), res.method,
     )  # fmt: skip

@@ -113,6 +113,16 @@ class ParameterError(ValueError):
             message += f" ({reason})"
         super().__init__(message)
 
+    def __reduce__(self):
+        """Pickled with its fields (it crosses from a worker process as itself)."""
+        return (_rebuild_error, (type(self), self.name, self.value, self.allowed, self.reason,
+                                 self.kind))  # fmt: skip
+
+
+def _rebuild_error(cls, name, value, allowed, reason, kind):
+    """A :class:`ParameterError` (or subclass) from its pickled fields."""
+    return cls(name, value, allowed, reason, kind=kind)
+
 
 class InexactInputWarning(UserWarning):
     """A binary float was given where more digits are asked than it carries.

@@ -40,6 +40,7 @@ __all__ = [
     "model_task",
     "parse_axis",
     "parse_exact",
+    "run_in_child",
     "run_tasks",
     "sigma_task",
     "sigma_task_cost",
@@ -255,6 +256,30 @@ def run_tasks(
         raise
     pool.shutdown()
     return results
+
+
+def run_in_child(fn: Callable, /, *args, **kwargs):
+    """``fn(*args, **kwargs)`` in a forked worker process; Ctrl-C here stops it at once.
+
+    Python acts on a signal only between bytecodes, and a C call that keeps Python's
+    lock defers it until it returns: python-flint's ``hypgeom_2f1`` at 30000 digits
+    runs for tens of seconds per call.  In a child, this process stays free to
+    act: on Ctrl-C (or any exception) the worker is terminated and the exception
+    raised here.  An exception of ``fn`` comes back as itself.
+
+    Examples
+    --------
+    >>> run_in_child(divmod, 17, 5)
+    (3, 2)
+    """
+    pool = local_pool(1)
+    try:
+        result = pool.submit(fn, *args, **kwargs).result()
+    except BaseException:
+        stop_pool(pool)
+        raise
+    pool.shutdown()
+    return result
 
 
 def _largest_first(tasks: Sequence, cost: Callable[[object], float] | None) -> list[int]:

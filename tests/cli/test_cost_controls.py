@@ -119,8 +119,11 @@ def test_an_methods_agree_within_the_bound(cli):
     with mpmath.workdps(40):
         gap = abs(mpmath.mpf(asym["a_n"]) - mpmath.mpf(exact["a_n"]))
         assert gap <= mpmath.mpf(asym["error_bound"])
-        # q^60/(1 - q) = 2^-59: the bound is that size relative to |a_60|
-        assert 0.5 < asym["relative_error_bound"] / 2.0**-59 < 2
+        # q^60/(1 - q) = 2^-59 relative to |a_60| before rounding; the printed 17 digits add
+        # at most half a unit in their last place (5e-17 relative)
+        rel = asym["relative_error_bound"]
+        assert 2.0**-59 <= rel < 2.0**-59 + 1e-16
+        assert gap <= rel * abs(mpmath.mpf(asym["a_n"]))
 
 
 def test_auto_picks_asymptotic_when_exact_exceeds_the_budget(cli):

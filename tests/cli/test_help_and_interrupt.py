@@ -12,10 +12,11 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def test_r_help_lists_every_law_spelling(cli):
+@pytest.mark.parametrize("command", ["sigma", "table"])
+def test_r_help_lists_every_law_spelling(cli, command):
     from cascade_theory.collision import law_names, parse_law
 
-    out = cli.run("sigma", "--help")
+    out = cli.run(command, "--help")
     assert out.returncode == 0
     text = " ".join(out.stdout.split())  # argparse wraps the help
     # the registry's names (values, uniform, beta, viscoelastic), each with its spelling
@@ -57,22 +58,38 @@ def interrupt(cli, args, cpu):
     return p.returncode, out, err, time.monotonic() - sent
 
 
-@pytest.mark.parametrize(
-    ("args", "message"),
-    [
-        (["verify"], "cascade-theory: interrupted\n"),
-        (["simulate", "cascade-3d-viscoelastic"], None),  # 28 s: still running after 5 s
-    ],
-)
-def test_interrupted_has_no_empty_line_before_it(cli, args, message):
-    status, out, err, _ = interrupt(cli, args, cpu=5)  # the import is < 1 s of CPU
+LONG_CASCADE = """
+[scene]
+name = "long-cascade"
+engine = "cascade"
+d = 3
+lam = 1
+seed = 1
+lines = 4000000
+batches = 40
+v_min = 1e-10
+
+[observe]
+tail_exponent = true
+"""
+"""A plain cascade of about two minutes whose summary after an interrupt is quick (the
+viscoelastic scene spends about 30 s on its local slopes' adiabatic sigma after Ctrl-C)."""
+
+
+@pytest.mark.parametrize("command", ["verify", "simulate"])
+def test_interrupted_has_no_empty_line_before_it(cli, command, tmp_path):
+    scene = tmp_path / "long.toml"
+    scene.write_text(LONG_CASCADE)
+    args = ["verify"] if command == "verify" else ["simulate", str(scene)]
+    status, out, err, seconds = interrupt(cli, args, cpu=5)  # the import is < 1 s of CPU
     assert status == 130, (status, err)
     assert not err.startswith("\n") and "\n\n" not in err, repr(err)
-    if message is not None:
-        assert err == message
+    assert seconds < 5, "Ctrl-C waited for the running work"  # verify waited 21 s before
+    if command == "verify":
+        assert err == "cascade-theory: interrupted\n"
     else:  # simulate prints its partial result, then says so on stderr
         assert err == "cascade-theory: interrupted; the results above are partial\n", repr(err)
-        assert out.startswith("scene cascade-3d-viscoelastic (cascade)")
+        assert out.startswith("scene long-cascade (cascade)")
 
 
 def test_mixture_panels_have_legends():
@@ -89,3 +106,20 @@ def test_mixture_panels_have_legends():
     ex.set(x1=0.25)  # a move relabels the curve of the other panel
     texts = [t.get_text() for t in ex.panels.ax_mass.get_legend().get_texts()]
     assert "mixture at x1 = 0.25" in texts
+
+
+@pytest.mark.slow
+def test_ctrl_c_at_30000_digits_acts_at_once(cli):
+    """At 30000 digits flint's 2F1 keeps Python's lock for seconds per call (0.4-6.7 s to act
+    before); the point now runs in a child, and the parent stops it at once."""
+    p = cli.popen("sigma", "--d", "3", "--lam", "1", "--r", "0.5", "--digits", "30000")
+    cli.wait_cpu(p, 6)  # the import is < 1 s: the rest is inside the root's Arb calls
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    try:
+        out, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+    assert time.monotonic() - sent < 1.5, "waited for the running 2F1"
+    assert p.returncode == 130 and err == "cascade-theory: interrupted\n", (p.returncode, err)
+    assert out == ""

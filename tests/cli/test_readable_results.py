@@ -88,6 +88,27 @@ def test_asymptotic_bounds_against_the_exact_series_in_process():
     assert "as printed" in line
 
 
+@pytest.mark.parametrize(("n", "digits"), [(60, 25), (40, 20), (80, 30)])
+def test_an_relative_bound_covers_the_printed_value(cli, n, digits):
+    """The printed a_n rounds to fewer digits than asked: the relative bound counts it (it was
+    the bound before rounding, 1.7e-18 at n = 60 against an actual 1.1e-17)."""
+    from cascade_theory.cooling.cutoff import a_n
+
+    out = cli.run("an", "--n", n, "--lam", "1", "--digits", digits, "--method", "asymptotic",
+                  "--json")  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    with mpmath.workdps(80):
+        exact = a_n(n, 1, digits=60)  # Eq. (an): the exact finite product, not the asymptotics
+        printed = mpmath.mpf(data["a_n"])
+        rel = abs(printed - exact) / abs(printed)
+        assert rel > 2.0 ** (1 - n)  # the rounding exceeds the truncation q^n/(1 - q)
+        assert rel <= data["relative_error_bound"]
+        assert abs(printed - exact) <= mpmath.mpf(data["error_bound"])
+    assert "as printed" in cli.run("an", "--n", n, "--lam", "1", "--digits", digits,
+                                   "--method", "asymptotic").stdout  # fmt: skip
+
+
 # -- item 7: enclosures say which digits are proved ------------------------------------------
 def test_enclosure_repr_tells_the_ends_apart():
     from cascade_theory.driven.exponent import sigma_enclosure
