@@ -154,7 +154,9 @@ def _connection(a: float, b: float, c: float, w: float) -> float:
     return value
 
 
-def bracket_root(G: Callable[[float], float], lo: float, hi: float) -> float | None:
+def bracket_root(
+    G: Callable[[float], float], lo: float, hi: float, *, g_tol: float = 0.0
+) -> float | None:
     """Root of a decreasing ``G`` on ``[lo, hi]`` to about an ulp, or None.
 
     Illinois false position (superlinear, a dozen evaluations for a smooth
@@ -162,7 +164,11 @@ def bracket_root(G: Callable[[float], float], lo: float, hi: float) -> float | N
     two steps (so it halves at least every third step, whatever ``G`` is).
     None if ``G`` is not finite somewhere it is evaluated.  If ``G`` does not
     change sign the endpoint nearer to zero is returned (a root within
-    rounding of an endpoint).
+    rounding of an endpoint).  With ``g_tol > 0`` it also stops at the first
+    ``|G(s)| <= g_tol``: for a ``G`` known to fewer digits than a double (a
+    quadrature at 15 digits) whose root is simple, where false position converges from
+    one side and the bisections that bring in the other end buy nothing (for a flat,
+    multiple root a small ``|G|`` says little: keep ``g_tol = 0`` there).
 
     Examples
     --------
@@ -186,7 +192,7 @@ def bracket_root(G: Callable[[float], float], lo: float, hi: float) -> float | N
         g = G(s)
         if not math.isfinite(g):
             return None
-        if g == 0:
+        if abs(g) <= g_tol:  # g == 0 by default
             return s
         if g > 0:  # decreasing: the root is to the right
             lo, g_lo = s, g

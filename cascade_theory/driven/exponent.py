@@ -152,10 +152,15 @@ class ModelEquation:
         )
 
     def float_root(self) -> tuple[float, float] | None:
-        """Root and slope from 15-digit quadrature (a starting point only), or None."""
+        """Root and slope from 15-digit quadrature (a starting point only), or None.
+
+        It stops at ``|G| <= 1e-13``: the quadrature's noise is near 1e-15, Eq. (root)'s
+        root is simple (``G`` decreases, with slopes of order 0.1-1), and the Newton step
+        and the secant that follow add the digits.
+        """
         G = lambda s: float(self.mp(mpmath.mpf(s), 15))  # noqa: E731
         try:
-            root = bracket_root(G, 1.0, 2.0)
+            root = bracket_root(G, 1.0, 2.0, g_tol=1e-13)
         except (ValueError, ArithmeticError, RuntimeError):
             return None
         h = 1e-5

@@ -150,3 +150,16 @@ def test_float_root_matches_the_mpmath_root(d, lam, r):
         dG = (eq.mp(want + h, 40) - eq.mp(want - h, 40)) / (2 * h)
     assert abs(root - float(want)) <= 1e-9 * float(want)
     assert slope == pytest.approx(float(dG), rel=1e-4)
+
+
+def test_bracket_root_g_tol_stops_at_the_first_small_value():
+    """``g_tol``: the first |G(s)| <= g_tol ends the search (a simple root, G known to ~1e-15)."""
+    seen = []
+
+    def G(s):
+        seen.append(s)
+        return s**-6 - 1.8**-6  # convex: false position comes from one side
+
+    root = bracket_root(G, 1.0, 2.0, g_tol=1e-13)
+    assert abs(G(root)) <= 1e-13 and all(abs(G(s)) > 1e-13 for s in seen[:-2])
+    assert abs(root - 1.8) <= 1e-13 / (6 * 1.8**-7) * 1.01  # |G'(1.8)| = 6 / 1.8^7

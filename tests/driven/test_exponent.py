@@ -311,3 +311,25 @@ def test_arb_gamma_ratio_against_mpmath_gammaprod(d, lam):
             flint.ctx.dps = old
         got = mpmath.mpf(ball.mid().str(55, radius=False))
         assert abs(got / want - 1) < mpmath.mpf(10) ** -38
+
+
+def test_quadrature_start_stops_at_its_noise():
+    """The viscoelastic law frozen at v = 3.16e-5 (claim outlook-viscoelastic): false position
+    converges from one side there, and waiting for the bracket to close took 63 quadratures of
+    G at 15 digits for a start the Newton step refines anyway."""
+    import mpmath
+
+    from cascade_theory.collision.restitution import ViscoelasticLaw, ViscoelasticModel
+    from cascade_theory.driven.exponent import ModelEquation, sigma
+
+    local = ViscoelasticModel(3, 1, ViscoelasticLaw("0.9", "0")).local_model("3.16e-5")
+    eq = ModelEquation(local)
+    calls = []
+    plain = eq.mp
+    eq.mp = lambda s, dps: calls.append(dps) or plain(s, dps)
+    root, slope = eq.float_root()
+    assert len(calls) <= 20  # 16 for the root, 2 for the slope (was 63 + 2)
+    # the final sigma is the secant's, verified by its residual at two precisions
+    s_final = sigma(local, digits=14) - 4
+    assert abs(root - float(s_final)) < 1e-12
+    assert slope < 0 and mpmath.isfinite(slope)
