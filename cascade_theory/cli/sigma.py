@@ -215,7 +215,6 @@ def _sigma_point(shown, model, digits: int, certified: bool, seconds: float):
 
 def cmd_sigma(args: argparse.Namespace) -> int:
     """``sigma``: one result per point, in the order of the lists."""
-
     digits = digits_arg(args.digits)
     models = option_models(args)
     if models is not None:  # each model's own law (CollisionModel.cost_hint)

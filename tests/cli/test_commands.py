@@ -59,9 +59,13 @@ def test_bad_input_exit_2_one_line(cli, args, needle):
     assert out.stdout == ""
 
 
-@pytest.mark.slow
+# one claim of each status (cheap ones: the whole ledger is the `ledger` fixture's, in process)
+VERIFY_IDS = {"sigma-hs-2d": "disagrees", "sigma-hs-3d": "agrees",
+              "homogeneity-index": "unverifiable", "sym-ineq-sum": "qualified"}  # fmt: skip
+
+
 def test_verify_json(cli):
-    out = cli.run("verify", "--json")
+    out = cli.run("verify", "--json", *(a for cid in VERIFY_IDS for a in ("--id", cid)))
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
     keys = {
@@ -75,17 +79,9 @@ def test_verify_json(cli):
         "explanation",
     }
     assert all(set(c) == keys for c in data["claims"])
-    assert data["summary"]["total"] == len(data["claims"])
-    by_id = {c["id"]: c for c in data["claims"]}
-    assert by_id["sigma-hs-2d"]["status"] == "disagrees"
-    assert by_id["sigma-hs-3d"]["status"] == "agrees"
-
-
-@pytest.mark.slow
-def test_verify_human_table(cli):
-    out = cli.run("verify")
-    assert out.returncode == 0, out.stderr
-    assert "disagrees" in out.stdout and "sigma-hs-2d" in out.stdout
+    assert data["summary"]["total"] == len(data["claims"]) == len(VERIFY_IDS)
+    # sigma-hs-2d: the paper prints 4.1317 for Eq. (main)'s 4.1492 (sigma(2, 1, 0))
+    assert {c["id"]: c["status"] for c in data["claims"]} == VERIFY_IDS
 
 
 def test_bench_json_quick_smoke(cli):

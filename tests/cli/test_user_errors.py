@@ -95,22 +95,31 @@ def test_help_names_hard_spheres_and_maxwell_molecules(cli):
     assert "lam = 1 hard spheres" in text and "lam = 0 Maxwell molecules" in text
 
 
-@pytest.mark.slow
 # --------------------------------------- item 4: markup, width, --status ----
 def test_verify_escapes_markup_and_filters_by_status(cli, ledger):
-    out = cli.run(
-        "verify", "--status", "disagrees", "--status", "qualified", env={"COLUMNS": "4000"}
-    )
+    """The human table of a selection filtered by status (cheap claims: ``--id`` selects)."""
+    from cascade_theory.claims.parallel import COSTS
+
+    def brackets(c):
+        return re.findall(r"\[[^\]]*\]", c.explanation)
+
+    wanted = ("disagrees", "qualified")
+    cheap = [c for c in ledger if c.id not in COSTS]  # each under about 1.5 s
+    shown = [c for c in cheap if c.status in wanted and brackets(c)]
+    shown += [c for c in cheap if c.id == "sigma-hs-2d"]  # Eq. (main) against 4.1317
+    hidden = [c for c in cheap if c.status not in wanted][:3]
+    assert shown and hidden
+    ids = [a for c in shown + hidden for a in ("--id", c.id)]
+    out = cli.run("verify", *ids, "--status", "disagrees", "--status", "qualified",
+                  env={"COLUMNS": "4000"})  # fmt: skip
     assert out.returncode == 0, out.stderr
-    shown = [c for c in ledger if c.status in ("disagrees", "qualified")]
-    hidden = [c for c in ledger if c.status not in ("disagrees", "qualified")]
-    brackets = [b for c in shown for b in re.findall(r"\[[^\]]*\]", c.explanation)]
-    assert brackets, "the ledger has bracketed explanations to show"
-    for text in brackets:  # rich markup would swallow e.g. "[phi(2^lam y) - phi(y)]"
+    assert "disagrees" in out.stdout and "sigma-hs-2d" in out.stdout
+    found = [b for c in shown for b in brackets(c)]
+    assert found, "the ledger has bracketed explanations to show"
+    for text in found:  # rich markup would swallow e.g. "[phi(2^lam y) - phi(y)]"
         assert text in out.stdout
     table_ids = set(re.findall(r"^│ (\S+)", out.stdout, flags=re.M))
-    assert {c.id for c in shown} <= table_ids
-    assert not table_ids & {c.id for c in hidden}
+    assert {c.id for c in shown} == table_ids  # and not one of the hidden
 
 
 @pytest.mark.slow
