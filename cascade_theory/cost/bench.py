@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
@@ -792,7 +792,7 @@ def _table_cases() -> list[tuple[str, str, dict, Callable[[], object]]]:
     ]
 
 
-def bench_cost(*, quick: bool = False) -> list[CostCheck]:
+def bench_cost(*, quick: bool = False, kinds: Iterable[str] | None = None) -> list[CostCheck]:
     """The cost model's prediction against the measured time, across the other topics' grids.
 
     Kinds: sigma and the enclosure (bench_sigma's digits), phi(1), 1 - phi(2^-10) and
@@ -800,13 +800,17 @@ def bench_cost(*, quick: bool = False) -> list[CostCheck]:
     48-point table (bench_sweep's, in process), the quick cascade scene, and one
     point per collision-model family (sigma and, if certifiable, the enclosure at
     :data:`MODEL_DIGITS`; ``cost.calibration_model``) and one cold solve of
-    ``cutoff_d`` (``phi_d``, :data:`PHI_D_POINT`).
+    ``cutoff_d`` (``phi_d``, :data:`PHI_D_POINT`).  ``kinds`` keeps only the rows of
+    those kinds (``"sigma"``, ``"enclosure"``, ``"phi"``, ``"table"``, ``"simulate"``, ...;
+    all by default).
 
     Examples
     --------
-    >>> rows = bench_cost(quick=True)
-    >>> [r.digits for r in rows if r.kind == "sigma" and r.where == "3, 1, 0"]
+    >>> rows = bench_cost(quick=True, kinds=["sigma"])
+    >>> [r.digits for r in rows if r.where == "3, 1, 0"]
     [15, 50, 200]
+    >>> {r.kind for r in rows}
+    {'sigma'}
     """
     from ..sim.run import simulate
     from ..sim.scene import load_scene
@@ -817,6 +821,15 @@ def bench_cost(*, quick: bool = False) -> list[CostCheck]:
     scene = load_scene("cascade-3d-hard-spheres-quick")
     sim_case = ("simulate", scene.name, {"scene": scene}, partial(simulate, scene))
     cases = [*_cost_cases(quick), *_table_cases(), sim_case, *_model_cases(quick)]
+    if kinds is not None:
+        wanted, known = set(kinds), {case[0] for case in cases}
+        if not wanted <= known:
+            raise ParameterError(
+                "kinds",
+                ", ".join(sorted(wanted - known)),
+                "kinds among " + ", ".join(sorted(known)),
+            )
+        cases = [case for case in cases if case[0] in wanted]
     for kind, where, params, run in cases:
         # the machine factor just before the run, as a command measures it before its work
         predicted = predict_seconds(kind, factor=reference_time() / calibrated, **params)

@@ -45,14 +45,14 @@ def test_within_is_exact(value, lo, hi, inside):
 
 
 @pytest.mark.slow
-def test_viscoelastic_claim_rests_on_the_cascade_measurement():
+def test_viscoelastic_claim_rests_on_the_cascade_measurement(ledger):
     """The claim is computed from the recorded cascade-3d-viscoelastic run (s13 brief)."""
     import mpmath
 
     from cascade_theory import sigma
     from cascade_theory.collision.restitution import AdiabaticModel, ViscoelasticLaw
 
-    c = sec8_models._viscoelastic()
+    (c,) = [c for c in ledger if c.id == "outlook-viscoelastic"]  # sec8_models._viscoelastic
     assert c.status == "qualified"
     assert "cascade-3d-viscoelastic" in c.computed and "largest miss" in c.computed
     # the adiabatic prediction of docs/models.md: 5.70553 at v = 1, 5.45591 at v = 100

@@ -112,17 +112,16 @@ def test_cli_list_names_every_claim_without_computing(cli):
 
 
 # --------------------------------------------- the claims that were sped up --
-def _status(cli, cid: str) -> dict:
-    r = cli.run("verify", "--id", cid, "--json")
-    assert r.returncode == 0, r.stderr
-    (c,) = json.loads(r.stdout)["claims"]
+def _status(ledger, cid: str) -> dict:
+    """The claim as ``verify --json`` prints it, from the session's ledger (computed once)."""
+    (c,) = [c.as_dict() for c in ledger if c.id == cid]
     return c
 
 
-def test_haff_outlook_claim_agrees_with_independent_c(cli):
+def test_haff_outlook_claim_agrees_with_independent_c(ledger):
     # lam c / <mu^(lam/2)> = 2^-lam (docs/cooling.md): for lam = 1, r = 0 in d dimensions
     # <mu^(1/2)> = B(1, (d-1)/2) / B(1/2, (d-1)/2) over Eq. (g); c = <mu^(1/2)> / 2
-    c = _status(cli, "cooling-higher-d-haff")
+    c = _status(ledger, "cooling-higher-d-haff")
     assert c["status"] == "agrees"
     for d in (2, 3):
         beta = math.exp(math.lgamma(1) + math.lgamma((d - 1) / 2) - math.lgamma((d + 1) / 2))
@@ -131,10 +130,10 @@ def test_haff_outlook_claim_agrees_with_independent_c(cli):
         assert f"d = {d}: c = {expected:.6g}" in c["computed"]
 
 
-def test_haff_v0_agrees_and_its_closed_form_matches_a_numerical_solution(cli):
+def test_haff_v0_agrees_and_its_closed_form_matches_a_numerical_solution(ledger):
     from scipy.integrate import solve_ivp
 
-    c = _status(cli, "haff-v0")
+    c = _status(ledger, "haff-v0")
     assert c["status"] == "agrees" and "-> -1/lambda" in c["computed"]
     lam, k, a0 = 0.5, 1.3, 2.0  # dv/dt = -k v^(1 + lam), v(0) = a0, integrated numerically
     ts = [0.5, 3.0, 20.0]
@@ -145,8 +144,8 @@ def test_haff_v0_agrees_and_its_closed_form_matches_a_numerical_solution(cli):
         assert abs(v / (a0 * (1 + lam * k * a0**lam * t) ** (-1 / lam)) - 1) < 1e-7
 
 
-def test_main_reduction_still_proved(cli):
+def test_main_reduction_still_proved(ledger):
     # the Beta integral by Meijer-G integration: the identity B(a, b) = G(a)G(b)/G(a+b)
     # is the classical one; the claim must still be proved (status agrees)
-    c = _status(cli, "sym-main-reduction")
+    c = _status(ledger, "sym-main-reduction")
     assert c["status"] == "agrees" and "Meijer-G" in c["computed"]

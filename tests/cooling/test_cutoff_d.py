@@ -15,6 +15,10 @@ from cascade_theory.cooling.cutoff import a_n, one_minus_phi, phi
 from cascade_theory.core.params import ParameterError
 from cascade_theory.driven.exponent import sigma
 
+# one worker for the cut-off tests: solve_cutoff_d caches its verified solutions per process,
+# and several tests here solve the same (lam, d, r)
+pytestmark = pytest.mark.xdist_group("cutoff_d")
+
 
 # ------------------------------------------------------------- derivation ----
 def test_ansatz_turns_eq_lbe_into_the_scaling_equation():

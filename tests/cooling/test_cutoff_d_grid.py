@@ -13,6 +13,10 @@ from hypothesis import strategies as st
 from cascade_theory.cooling import cutoff_d as cd
 from cascade_theory.core.params import ParameterError, Params
 
+# one worker for the cut-off tests: solve_cutoff_d caches its verified solutions per process,
+# and several tests here solve the same (lam, d, r)
+pytestmark = pytest.mark.xdist_group("cutoff_d")
+
 # lam x r grid of the acceptance (d = 2, 3); the solutions are cached by solve_cutoff_d
 GRID_LAM = ("1/4", "1/2", "3/4", "1")
 GRID_R = ("0", "1/2", "9/10", "19/20")

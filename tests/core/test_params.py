@@ -166,3 +166,18 @@ def test_error_message_for_a_huge_value_is_short_and_does_not_crash():
     err = ParameterError("d", Fraction(10**5000), "real 1 <= d <= 1e4000")
     assert str(err).startswith("d = about 1.0e+5000 is out of range")
     assert len(str(err)) < 120
+
+
+def test_parameter_error_crosses_a_process_as_itself():
+    """A point run in a child process (sigma at high digits) raises the parent's error."""
+    import pickle
+
+    from cascade_theory.driven.sweep import run_in_child
+
+    err = ParameterError("r", "abc", "0 <= r < 1", "why", kind="type")
+    back = pickle.loads(pickle.dumps(err))
+    assert type(back) is ParameterError and str(back) == str(err)
+    assert (back.name, back.value, back.allowed, back.reason, back.kind) == (
+        "r", "abc", "0 <= r < 1", "why", "type")  # fmt: skip
+    with pytest.raises(ParameterError, match=r"^r = 1\.5 is out of range: allowed 0 <= r < 1"):
+        run_in_child(sigma, 3, 1, "1.5")

@@ -291,3 +291,12 @@ def test_fixed_parameters_stay_fixed_and_the_rest_is_recovered():
     rows = [(n, d, 0.01 + n * (0.3 + 1e-4 * d**1.2)) for n in (1, 2, 4) for d in (15, 60, 120)]
     law = fit_term_law(rows, {"e": 0.0})
     assert (law.c0, law.c1, law.a, law.k) == pytest.approx((0.01, 0.3, 1e-4, 1.2), rel=1e-4)
+
+
+def test_bench_cost_refuses_an_unknown_kind_before_measuring():
+    from cascade_theory.cost.bench import bench_cost
+
+    with pytest.raises(
+        ParameterError, match="kinds = sigmaa is out of range: allowed kinds among .*sigma"
+    ):
+        bench_cost(quick=True, kinds=["sigma", "sigmaa"])
