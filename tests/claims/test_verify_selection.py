@@ -6,7 +6,6 @@ tested in-process, with every registered check replaced by a counting stand-in.
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 

@@ -297,6 +297,6 @@ def test_bench_cost_refuses_an_unknown_kind_before_measuring():
     from cascade_theory.cost.bench import bench_cost
 
     with pytest.raises(
-        ParameterError, match="kinds = sigmaa is out of range: allowed kinds among .*sigma"
+        ParameterError, match=r"kinds = sigmaa is out of range: allowed kinds among .*sigma"
     ):
         bench_cost(quick=True, kinds=["sigma", "sigmaa"])
