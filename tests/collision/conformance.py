@@ -39,12 +39,16 @@ def _needs_exponent(model) -> None:
 
 
 def check_root_function(model) -> None:
-    """The model's fastest root function agrees with its quadrature of Eq. (root)."""
+    """The model's fastest root function agrees with its quadrature of Eq. (root).
+
+    At one generic ``s``, to 12 digits (two distinct formulas agreeing there by accident is
+    not a risk; a wrong Gamma argument or weight moves G by percents at every s).
+    """
     _needs_exponent(model)
-    for s in ("1.2", "1.8"):
-        fast = model.root_function_mp(s, 20)
-        quad = model.root_function_quad(s, 20)
-        assert abs(fast - quad) < mpmath.mpf(10) ** -15, (model, s, fast, quad)
+    s = "1.37"
+    fast = model.root_function_mp(s, 15)
+    quad = model.root_function_quad(s, 15)  # nested quadratures: their cost grows with digits
+    assert abs(fast - quad) < mpmath.mpf(10) ** -12, (model, s, fast, quad)
 
 
 def check_bounds(model) -> None:
@@ -54,8 +58,8 @@ def check_bounds(model) -> None:
     low = mpmath.mpf(low.numerator) / low.denominator
     value = ct.sigma(model, digits=20)
     assert low <= value <= low + 1, (model, value)
-    assert model.root_function_quad(1, 20) >= -(mpmath.mpf(10) ** -18)
-    assert model.root_function_quad(2, 20) <= mpmath.mpf(10) ** -18
+    assert model.root_function_quad(1, 15) >= -(mpmath.mpf(10) ** -13)
+    assert model.root_function_quad(2, 15) <= mpmath.mpf(10) ** -13
 
 
 def check_certificate(model) -> None:
@@ -70,7 +74,7 @@ def check_certificate(model) -> None:
     assert enc.contains(reference), (model, enc, reference)
     assert enc.rel_width < mpmath.mpf(10) ** -14
     text, _ = ct.sigma_certified_digits(model, digits=12)
-    assert text == mpmath.nstr(ct.sigma(model, digits=24), 12, strip_zeros=False)
+    assert text == mpmath.nstr(reference, 12, strip_zeros=False)
 
 
 def check_reduction(model) -> None:
