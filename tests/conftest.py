@@ -162,6 +162,7 @@ SLOW_DOCTESTS = {
     "cascade_theory.sim.report.write_result",
     "cascade_theory.sim.run.sigma_theory",
     "cascade_theory.sim.run.simulate_ensemble",
+    "api.md",  # docs/api.md: every public docstring's examples, one doctest
     "tutorial.md",  # docs/tutorial.md, a physicist's session run as one doctest
 }
 

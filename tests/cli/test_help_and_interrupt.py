@@ -81,7 +81,7 @@ def test_interrupted_has_no_empty_line_before_it(cli, command, tmp_path):
     scene = tmp_path / "long.toml"
     scene.write_text(LONG_CASCADE)
     args = ["verify"] if command == "verify" else ["simulate", str(scene)]
-    status, out, err, seconds = interrupt(cli, args, cpu=5)  # the import is < 1 s of CPU
+    status, out, err, seconds = interrupt(cli, args, cpu=3)  # the import is < 1 s of CPU
     assert status == 130, (status, err)
     assert not err.startswith("\n") and "\n\n" not in err, repr(err)
     assert seconds < 5, "Ctrl-C waited for the running work"  # verify waited 21 s before

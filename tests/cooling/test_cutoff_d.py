@@ -140,6 +140,7 @@ def test_tail_power_closed_form():
     assert cd.tail_power(1, 2, 0) == pytest.approx(4 / 3, rel=1e-14)
 
 
+@pytest.mark.slow
 def test_large_and_small_x_forms_measured_3d():
     A = cd.measure_asymptotics(1, 3, 0)
     # tail: (ln phi e^(2x))' y^nu -> a = 8/3, corrections O(1/y) at y = 175

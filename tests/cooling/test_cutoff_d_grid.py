@@ -232,6 +232,7 @@ def test_tail_rate_profile_approaches_a_from_below_3d():
     assert prof[0] < prof[1] < prof[2] < 8 / 3 * (1 + 1e-4)
 
 
+@pytest.mark.slow
 def test_phi_d_precision_is_restored():
     with mpmath.workdps(15):
         cd.phi_d("0.5", 1, 2, 0)

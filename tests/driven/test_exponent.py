@@ -313,6 +313,7 @@ def test_arb_gamma_ratio_against_mpmath_gammaprod(d, lam):
         assert abs(got / want - 1) < mpmath.mpf(10) ** -38
 
 
+@pytest.mark.slow
 def test_quadrature_start_stops_at_its_noise():
     """The viscoelastic law frozen at v = 3.16e-5 (claim outlook-viscoelastic): false position
     converges from one side there, and waiting for the bracket to close took 63 quadratures of

@@ -35,6 +35,7 @@ def test_sigma_between_the_mpmath_and_the_series_range(d):
         assert abs((sigma - d - 1) - s_ref) < mpmath.mpf(10) ** (-30 + mpmath.log10(d) + 2)
 
 
+@pytest.mark.slow
 def test_the_cli_answers_at_d_1e7(cli):
     out = cli.run("sigma", "--d", "1e7", "--lam", "1", "--r", "0.5", "--digits", "20")
     assert out.returncode == 0, out.stderr

@@ -52,6 +52,7 @@ def hcs_run(cli, tmp_path_factory):
     return folder, out
 
 
+@pytest.mark.slow
 def test_hcs_summary_shows_a2_haff_and_tail(hcs_run):
     _, out = hcs_run
     assert out.returncode == 0, out.stderr
@@ -68,6 +69,7 @@ def test_hcs_summary_shows_a2_haff_and_tail(hcs_run):
     assert re.search(r"c = 2 \.\. \S+: b = \S+", text)
 
 
+@pytest.mark.slow
 def test_hcs_out_writes_its_figure_and_plot_simulation_redraws_it(cli, hcs_run):
     folder, out = hcs_run
     assert out.returncode == 0, out.stderr
@@ -81,6 +83,7 @@ def test_hcs_out_writes_its_figure_and_plot_simulation_redraws_it(cli, hcs_run):
     assert (folder / "again.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow
 def test_cascade_verdict_on_the_terminal(cli, tmp_path):
     scene = tmp_path / "c.toml"
     scene.write_text(CASCADE, encoding="utf-8")
