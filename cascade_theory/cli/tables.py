@@ -98,12 +98,17 @@ def cmd_table(args: argparse.Namespace) -> int:
     points = grid_points(*axes)  # refuse out-of-domain points before any work
     workers = workers_arg(args.workers)
     predicted = _table_budget(args, len(points), digits, workers)
+    return _write_table(args, "sigma grid", grid_table_result, axes, digits, workers, predicted)
+
+
+def _write_table(args, label: str, build, rows, digits: int, workers, predicted) -> int:
+    """Build a table of ``rows`` (``build``: a ``*_table_result``) with a bar; write it."""
     out = out_path(args.out, "out")
     # Only a terminal shows the bar: elsewhere rich's import (about 30 ms) is serial start-up.
-    bar, update = progress_bar("sigma grid") if sys.stderr.isatty() else (nullcontext(), None)
+    bar, update = progress_bar(label) if sys.stderr.isatty() else (nullcontext(), None)
     with bar:
-        res = grid_table_result(
-            axes,
+        res = build(
+            rows,
             digits=digits,
             certified=args.certified,
             workers=workers,
@@ -179,19 +184,10 @@ def _model_table(args: argparse.Namespace, digits: int) -> int:
         # certified rows compute the enclosure only (its own sigma included)
         each = models_budget(args, pairs, digits, "a table", sigma=not args.certified)
         predicted = sum(each)
-    out = out_path(args.out, "out")
-    bar, update = progress_bar("sigma models") if sys.stderr.isatty() else (nullcontext(), None)
-    with bar:
-        res = model_table_result(
-            [model for _, model in pairs],
-            digits=digits,
-            certified=args.certified,
-            workers=workers,
-            progress=update,
-            predicted_seconds=predicted,
-        )
-    write_text(out, res.text(None if args.json else args.format))
-    return 0
+    models = [model for _, model in pairs]
+    return _write_table(
+        args, "sigma models", model_table_result, models, digits, workers, predicted
+    )
 
 
 def args_tables(p: argparse.ArgumentParser) -> None:

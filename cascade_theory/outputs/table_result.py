@@ -19,6 +19,7 @@ import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 
 from ..core.atomic import strict_json
 from ..core.params import ParameterError
@@ -90,11 +91,8 @@ def grid_table_result(
     predicted_seconds: float | None = None,
 ) -> TableResult:
     """The sigma table of a grid ``axes = (ds, lams, rs)``, timed."""
-    start = time.perf_counter()
-    table = sigma_table(
-        *axes, digits=digits, certified=certified, workers=workers, progress=progress
-    )
-    return TableResult(table, digits, certified, predicted_seconds, time.perf_counter() - start)
+    run = partial(sigma_table, *axes)
+    return _timed(run, digits, certified, workers, progress, predicted_seconds)
 
 
 def model_table_result(
@@ -107,10 +105,14 @@ def model_table_result(
     predicted_seconds: float | None = None,
 ) -> TableResult:
     """The sigma table of collision models (one row each), timed."""
+    run = partial(model_table, models)
+    return _timed(run, digits, certified, workers, progress, predicted_seconds)
+
+
+def _timed(run, digits, certified, workers, progress, predicted_seconds) -> TableResult:
+    """``run(digits=..., certified=..., workers=..., progress=...)`` as a timed TableResult."""
     start = time.perf_counter()
-    table = model_table(
-        models, digits=digits, certified=certified, workers=workers, progress=progress
-    )
+    table = run(digits=digits, certified=certified, workers=workers, progress=progress)
     return TableResult(table, digits, certified, predicted_seconds, time.perf_counter() - start)
 
 
