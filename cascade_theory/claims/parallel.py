@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import as_completed
 
-from ..driven.sweep import local_pool, stop_pool
+from ..driven.sweep import owned_pool
 from .base import Claim, Ledger, check_ids, select_ids
 
 __all__ = ["BATCHES", "COSTS", "batches", "check_all", "check_parallel"]
@@ -75,18 +75,13 @@ def check_parallel(
     exception) the workers are terminated at once: nothing waits for a running check.
     """
     done: dict[str, Claim] = {}
-    pool = local_pool(workers)  # forked workers that leave Ctrl-C to this process
-    try:
+    with owned_pool(workers) as pool:  # forked workers that leave Ctrl-C to this process
         futures = [pool.submit(check_ids, batch) for batch in batches(ids)]
         for future in as_completed(futures):
             for c in future.result():
                 done[c.id] = c
                 if progress is not None:
                     progress(c.id)
-    except BaseException:
-        stop_pool(pool)
-        raise
-    pool.shutdown()
     return [done[cid] for cid in ids]
 
 

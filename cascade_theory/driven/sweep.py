@@ -21,10 +21,11 @@ The workers need ``cascade_theory`` installed in the same version.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
 import threading
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from decimal import Decimal, InvalidOperation
 from fractions import Fraction
@@ -38,6 +39,7 @@ __all__ = [
     "ignore_sigint",
     "local_pool",
     "model_task",
+    "owned_pool",
     "parse_axis",
     "parse_exact",
     "run_in_child",
@@ -248,14 +250,8 @@ def run_tasks(
         known[k] = fn(tasks[k])
         if progress:
             progress(1, total)
-    pool = local_pool(workers or os.cpu_count() or 1)
-    try:
-        results = _run_on(pool, fn, tasks, order, known, progress)
-    except BaseException:
-        stop_pool(pool)
-        raise
-    pool.shutdown()
-    return results
+    with owned_pool(workers or os.cpu_count() or 1) as pool:
+        return _run_on(pool, fn, tasks, order, known, progress)
 
 
 def run_in_child(fn: Callable, /, *args, **kwargs):
@@ -272,14 +268,30 @@ def run_in_child(fn: Callable, /, *args, **kwargs):
     >>> run_in_child(divmod, 17, 5)
     (3, 2)
     """
-    pool = local_pool(1)
+    with owned_pool(1) as pool:
+        return pool.submit(fn, *args, **kwargs).result()
+
+
+@contextlib.contextmanager
+def owned_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
+    """A :func:`local_pool` for one block: shut down after it, terminated at once on an exception.
+
+    On Ctrl-C (or any exception) inside the block, :func:`stop_pool` cancels the pending
+    work and terminates the workers, so nothing waits for a running task.
+
+    Examples
+    --------
+    >>> with owned_pool(1) as pool:
+    ...     pool.submit(abs, -4).result()
+    4
+    """
+    pool = local_pool(workers)
     try:
-        result = pool.submit(fn, *args, **kwargs).result()
+        yield pool
     except BaseException:
         stop_pool(pool)
         raise
     pool.shutdown()
-    return result
 
 
 def _largest_first(tasks: Sequence, cost: Callable[[object], float] | None) -> list[int]:
