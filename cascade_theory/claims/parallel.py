@@ -27,24 +27,21 @@ BATCHES = (
 )
 """Claims run in one process because they share a cache."""
 
-COSTS = {  # seconds of each check alone, one loaded core, before the speed-ups of issue 27
-    "cooling-higher-d-haff": 55.0,
-    "one-minus-phi-small-x": 21.0,
-    "sym-main-reduction": 19.0,
-    "outlook-viscoelastic": 14.0,
-    "haff-v0": 7.0,
-    "cutoff-lambda-trend": 6.0,
-    "cutoff-phi0": 5.0,
-    "lorentzian-fixed-point": 4.0,
-    "sym-haff-law": 3.6,
-    "cutoff-laplace": 2.9,
-    "sym-kappa-closed-form": 2.4,
-    "cooling-higher-d-large-x": 2.2,
-    "cooling-higher-d-small-x": 2.2,
-    "outlook-generalized-models": 1.9,
-    "rule-1d": 1.8,
+COSTS = {  # seconds of each check alone, one process, measured 2026-12-24 (2-core AMD EPYC)
+    "cooling-higher-d-haff": 2.9,  # each of the three alone; the batch of three also 2.9
+    "cooling-higher-d-large-x": 3.1,
+    "cooling-higher-d-small-x": 3.1,
+    "outlook-viscoelastic": 1.7,
+    "one-minus-phi-small-x": 1.5,
+    "sym-main-reduction": 1.0,
+    "lorentzian-fixed-point": 0.66,
+    "cutoff-lambda-trend": 0.47,
+    "sym-kappa-closed-form": 0.40,
+    "cutoff-laplace": 0.39,
+    "outlook-generalized-models": 0.29,
+    "rule-1d": 0.28,
 }
-"""Rough cost of the slow checks (the others take under 1.5 s): the order of the batches."""
+"""Rough cost of the slow checks (the others take under 0.25 s): the order of the batches."""
 
 
 def batches(ids: Sequence[str]) -> list[tuple[str, ...]]:
@@ -63,7 +60,7 @@ def batches(ids: Sequence[str]) -> list[tuple[str, ...]]:
         batch = tuple(c for c in batch if c in wanted)
         seen.update(batch)
         out.append(batch)
-    return sorted(out, key=lambda b: -sum(COSTS.get(c, 1.0) for c in b))
+    return sorted(out, key=lambda b: -sum(COSTS.get(c, 0.2) for c in b))
 
 
 def check_parallel(

@@ -265,7 +265,13 @@ def lam0_tail_exponent(c: object, p: object = "1/2", *, digits: int = 30) -> mpm
 
 
 def x_at_level(level: float, lam: object, *, digits: int = 10) -> mpmath.mpf:
-    """The ``x`` where ``phi(x) = level`` (``0 < level < 1``; phi decreases), by bisection in ln x.
+    """The ``x`` where ``phi(x) = level`` (``0 < level < 1``; phi decreases), to ``digits``.
+
+    Illinois false position in ``t = ln x`` (superlinear, and the root stays bracketed),
+    from ``[-40, 40]``; ``phi`` is evaluated with 10 guard digits, so that its sign
+    near the root is right however flat phi is there.  Verified before returning:
+    ``phi - level`` changes sign across a final bracket at most ``10^-(digits+1)`` wide
+    in ``ln x``, so ``x`` is known to a relative ``10^-(digits+1)``.
 
     Examples
     --------
@@ -275,13 +281,38 @@ def x_at_level(level: float, lam: object, *, digits: int = 10) -> mpmath.mpf:
     if not 0 < level < 1:
         raise ParameterError("level", level, "0 < level < 1")
     lam_v = check_lam(lam)
+    digits = check_digits(digits)
     with mpmath.workdps(digits + 10):
+        target = mpmath.mpf(level)
+
+        def f(t):
+            return phi(mpmath.exp(t), lam_v, digits=digits + 10) - target
+
         lo, hi = mpmath.mpf(-40), mpmath.mpf(40)
-        while phi(mpmath.exp(hi), lam_v, digits=digits) > level:  # pragma: no cover
+        f_lo, f_hi = f(lo), f(hi)
+        while f_hi > 0:  # pragma: no cover - phi(e^40) is below any level here
             hi *= 2
-        for _ in range(int(3.5 * digits) + 10):
-            mid = (lo + hi) / 2
-            lo, hi = (mid, hi) if phi(mpmath.exp(mid), lam_v, digits=digits) > level else (lo, mid)
+            f_hi = f(hi)
+        tol = mpmath.mpf(10) ** -(digits + 1)
+        side = 0  # the end that moved last (-1: lo, +1: hi); Illinois halves the other's f
+        for _ in range(200 + 10 * digits):
+            if hi - lo <= tol:
+                break
+            t = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+            t = min(max(t, lo + tol / 2), hi - tol / 2)  # a step of at least tol / 2
+            f_t = f(t)
+            if f_t > 0:
+                lo, f_lo = t, f_t
+                if side == -1:
+                    f_hi /= 2
+                side = -1
+            else:
+                hi, f_hi = t, f_t
+                if side == 1:
+                    f_lo /= 2
+                side = 1
+        else:  # pragma: no cover - false position with halving converges
+            raise VerificationError(f"x_at_level: no bracket of width {tol} for level {level}")
         value = mpmath.exp((lo + hi) / 2)
     with mpmath.workdps(digits):
         return +value

@@ -83,3 +83,14 @@ def test_x_at_level():
     assert abs(phi(x, 1, digits=12) - mpmath.mpf("0.5")) < 1e-8
     with pytest.raises(ParameterError, match="level"):
         x_at_level(1.5, 1)
+
+
+@pytest.mark.parametrize(("level", "lam"), [(0.999, 1), (0.1, Fraction(1, 4)), (0.5, 1)])
+def test_x_at_level_brackets_the_level_to_its_digits(level, lam):
+    # phi - level changes sign across x (1 -+ 10^-digits), phi evaluated at 30 digits (a
+    # second precision); 0.999 is where phi is flat and the root worst conditioned.
+    digits = 10
+    x = x_at_level(level, lam, digits=digits)
+    step = mpmath.mpf(10) ** -digits
+    with mpmath.workdps(40):
+        assert phi(x * (1 - step), lam, digits=30) > level > phi(x * (1 + step), lam, digits=30)
