@@ -43,20 +43,29 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 __all__ = [
+    "ENSEMBLES",
+    "LONG_RANGE",
     "SCANS",
+    "THERMAL_LINES",
     "Point",
     "central_window",
+    "combine_point",
     "convergence_markdown",
+    "ensemble_agreement",
     "fit_log_correction",
     "fit_power_correction",
     "local_exponent",
+    "long_range_thermal",
     "main",
-    "measure_point",
-    "measure_scan",
+    "measure_replica",
     "modulated_fit",
     "modulation",
     "plot_convergence",
+    "replica_tasks",
+    "run_replicas",
     "scan_entry",
+    "scan_points",
+    "thermal_comparison",
 ]
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
@@ -64,40 +73,64 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 # The scans (issue 18, item 2): base scene, injection rates, particles and the number
 # of lottery awards in the measured half of each run (default 4000), which fixes the
 # duration per rate.
+# The scans (issue 18, item 2; ensembles and range, issue 28): base scene, injection
+# rates, particles per replica, replicas per ensemble, and the lottery awards of one
+# replica's measured half (the duration per rate follows: awards / (rate N / 2)).  Four
+# replicas of N = 5000 cost what one run of N = 20000 did, over the same duration.
 SCANS: dict = {
     "convergence-2d-maxwell": {
         "d": 2,
         "lam": 0.0,
-        "particles": 20000,
-        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6],
+        "particles": 5000,
+        "replicas": 4,
+        "awards": 1000,
+        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5],
     },
     "convergence-2d-hard-spheres": {
         "d": 2,
         "lam": 1.0,
-        "particles": 20000,
-        "awards": 12000,  # 3x: the central window is sparse in hard spheres
-        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5],
+        "particles": 5000,
+        "replicas": 4,
+        "awards": 3000,  # 3x: the central window is sparse in hard spheres
+        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 1.5e-6],
     },
     "convergence-3d-hard-spheres": {
         "d": 3,
         "lam": 1.0,
-        "particles": 20000,
-        "awards": 12000,  # 3x: the central window is sparse in hard spheres
-        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5],
+        "particles": 5000,
+        "replicas": 4,
+        "awards": 3000,  # 3x: the central window is sparse in hard spheres
+        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 2.5e-6],
     },
     "convergence-1d-hard-spheres": {
         "d": 1,
         "lam": 1.0,
-        "particles": 20000,
+        "particles": 5000,
+        "replicas": 4,
+        "awards": 1000,
         "rates": [1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5],
         "period": math.log(2),  # v -> v/2 in a head-on completely inelastic collision
     },
 }
+ENSEMBLES = (1, 2)
+"""The base seeds of the two independent ensembles of every scan (replica seeds from
+:func:`~cascade_theory.sim.run.replica_seeds` of each)."""
+THERMAL_LINES = 40000
+"""Lines of the thermal-target cascade run beside each gas replica (20 batches)."""
+LONG_RANGE = (1e2, 1e3, 1e4, 1e5)
+"""``V/v0`` of the thermal cascade with a Maxwellian bulk: the linear theory's approach."""
 
 
 @dataclass(frozen=True)
 class Point:
-    """One run of a scan: ``V/v0``, the local exponent and its standard error."""
+    """One rate of a scan: ``V/v0``, the local exponent and its standard error.
+
+    With ``replicas > 1`` the values are the replicas' means, ``sem`` is their
+    scatter (standard deviation over ``sqrt(replicas)``) and ``sem_blocks`` the time
+    blocks' error combined over replicas, kept as a cross-check; ``sigma_thermal``
+    and ``sem_thermal`` are the same for the thermal-target cascade run beside
+    each replica (:mod:`cascade_theory.sim.thermal`).
+    """
 
     rate: float
     V_over_v0: float
@@ -107,6 +140,10 @@ class Point:
     sem_engine: float | None
     wall_seconds: float
     modulation: dict | None = None
+    replicas: int = 1
+    sem_blocks: float | None = None
+    sigma_thermal: float | None = None
+    sem_thermal: float | None = None
 
 
 def _bin_log_masses(edges_ln: np.ndarray, k: float, a: float, b: float, omega: float):
@@ -229,36 +266,107 @@ def _scene_dict(name: str, spec: dict, rate: float, snapshots: int, seed: int) -
     }
 
 
-def measure_point(
-    name: str, spec: dict, rate: float, *, snapshots: int = 400, blocks: int = 20, seed: int = 1
-) -> Point:
-    """Run one injection rate of a scan and measure its local exponent."""
+def _thermal_local(spec: dict, V: float, v0: float, edges, pooled, seed: int, blocks: int):
+    """The thermal-target cascade's local exponent with the gas replica's bulk, V and window.
+
+    The bulk is the replica's own measured speed distribution below ``u_cut``, half the
+    lower edge of the fitting window (so the cascade's sink disturbs nothing in it).
+    """
+    from .thermal import Bulk, thermal_cascade
+
+    d, period = spec["d"], spec.get("period")
+    lo, hi = (4 * v0, V / 4) if period else central_window(v0, V)
+    bulk = Bulk(edges, pooled, lo / 2)
+    out = thermal_cascade(
+        d, spec["lam"], 0.0, V, bulk, edges, lines=THERMAL_LINES, batches=blocks, seed=seed
+    )
+    if period:
+        wave = modulation(out["batch_counts"], edges, d, (lo, hi), period)
+        return wave["sigma"], wave["sigma_sem"]
+    return local_exponent(out["batch_counts"], edges, d, (lo, hi))
+
+
+def measure_replica(task: tuple) -> dict:
+    """One gas replica of one rate, and the thermal-target cascade beside it.
+
+    ``task = (name, spec, rate, seed)``.  Returns the replica's ``V_over_v0``, its
+    local exponent (block mean) and block error, the engine's own estimate, the
+    modulation fit (with a period), the thermal cascade's local exponent at the same
+    ``v0``, ``V`` and window (``sigma_thermal``, ``sem_thermal``) and the seconds.
+    """
+    import time
+
     from .run import simulate
     from .scene import scene_from_dict
 
+    name, spec, rate, seed = task
+    snapshots, blocks = 400, 20
+    start = time.perf_counter()
     res = simulate(scene_from_dict(_scene_dict(name, spec, rate, snapshots, seed)))
     edges = np.asarray(res["histogram"]["edges"])
     snaps = np.array([s["counts"] for s in res["snapshots"]], dtype=float)
     block_counts = np.array([b.sum(axis=0) for b in np.array_split(snaps, blocks)])
     v0, V = res["v0"], res["V"]
-    s, sem = local_exponent(
-        block_counts, edges, spec["d"], central_window(v0, V), spec.get("period")
-    )
+    period = spec.get("period")
+    s, sem = local_exponent(block_counts, edges, spec["d"], central_window(v0, V), period)
+    wave = modulation(block_counts, edges, spec["d"], (4 * v0, V / 4), period) if period else None
+    gas_seconds = time.perf_counter() - start
+    th, th_sem = _thermal_local(spec, V, v0, edges, snaps.sum(axis=0), seed, blocks)
+    return {
+        "rate": rate,
+        "seed": seed,
+        "V_over_v0": V / v0,
+        "v0": v0,
+        "V": V,
+        "pooled_counts": snaps.sum(axis=0).tolist(),  # the bulk of the thermal cascade
+        "sigma_local": s,
+        "sem": sem,
+        "sigma_engine": res.get("sigma_estimate"),
+        "sem_engine": res.get("sigma_sem"),
+        "modulation": wave,
+        "sigma_thermal": th,
+        "sem_thermal": th_sem,
+        "gas_seconds": gas_seconds,
+        "wall_seconds": time.perf_counter() - start,
+    }
+
+
+def _mean_sem(values) -> tuple[float, float]:
+    x = np.asarray(values, dtype=float)
+    return float(x.mean()), float(x.std(ddof=1) / math.sqrt(len(x)))
+
+
+def combine_point(rows: list[dict]) -> Point:
+    """The replicas of one rate as one :class:`Point`: means, errors from their scatter.
+
+    Examples
+    --------
+    >>> rows = [{"rate": 1e-3, "V_over_v0": 100.0, "sigma_local": s, "sem": 0.02,
+    ...          "sigma_engine": None, "sem_engine": None, "modulation": None,
+    ...          "sigma_thermal": s - 0.01, "sem_thermal": 0.01, "wall_seconds": 1.0}
+    ...         for s in (4.0, 4.1, 4.2, 4.1)]
+    >>> pt = combine_point(rows)
+    >>> round(pt.sigma_local, 9), round(pt.sem, 9), round(pt.sem_blocks, 9), pt.replicas
+    (4.1, 0.040824829, 0.01, 4)
+    """
+    if len(rows) < 2:
+        raise ValueError("a point needs at least 2 replicas for its scatter")
+    R = len(rows)
+    x, _ = _mean_sem([r["V_over_v0"] for r in rows])
+    s, sem = _mean_sem([r["sigma_local"] for r in rows])
+    th, th_sem = _mean_sem([r["sigma_thermal"] for r in rows])
+    engine = (None, None)
+    if all(r["sigma_engine"] is not None for r in rows):
+        engine = _mean_sem([r["sigma_engine"] for r in rows])
     wave = None
-    if spec.get("period"):
-        wave = modulation(block_counts, edges, spec["d"], (4 * v0, V / 4), spec["period"])
-    engine = res.get("sigma_estimate"), res.get("sigma_sem")
-    return Point(rate, V / v0, s, sem, *engine, res["wall_seconds"], wave)
-
-
-def measure_scan(name: str, spec: dict, progress=None) -> list[Point]:
-    """All rates of one scan, in order (one gas run each)."""
-    points = []
-    for rate in spec["rates"]:
-        points.append(measure_point(name, spec, rate))
-        if progress:
-            progress(name, points[-1])
-    return points
+    if rows[0]["modulation"]:
+        wave = dict(rows[0]["modulation"])
+        for key in ("sigma", "sigma_plain", "amplitude"):
+            wave[key], wave[f"{key}_sem"] = _mean_sem([r["modulation"][key] for r in rows])
+        wave["phase"] = float(np.mean([r["modulation"]["phase"] for r in rows]))
+    blocks = math.sqrt(float(np.mean([r["sem"] ** 2 for r in rows])) / R)
+    wall = float(sum(r["wall_seconds"] for r in rows))
+    return Point(rows[0]["rate"], x, s, sem, *engine, wall, wave, R, blocks, th, th_sem)
 
 
 def _scaled_error(cov: np.ndarray, chi2: float, dof: int) -> float:
@@ -374,6 +482,13 @@ def modulation(
     }
 
 
+def _usable(points: list[Point], period: float | None) -> list[Point]:
+    """With a period, only runs whose window ``[4 v0, V/4]`` spans two periods (x >= 64)."""
+    if not period:
+        return list(points)
+    return [pt for pt in points if pt.V_over_v0 >= 16 * math.exp(2 * period) * (1 - 1e-12)]
+
+
 def _series(points: list[Point], period: float | None):
     """(x, sigma, sem) of a scan; with a period, the modulated fit over [4 v0, V/4].
 
@@ -381,19 +496,127 @@ def _series(points: list[Point], period: float | None):
     (``V/v0 >= 16 e^(2 P)``, 64 for ``P = ln 2``) are used: over a shorter window the
     modulation and the slope cannot be told apart.
     """
+    use = _usable(points, period)
     if period:
-        use = [pt for pt in points if pt.V_over_v0 >= 16 * math.exp(2 * period) * (1 - 1e-12)]
-        sigmas = [pt.modulation["sigma"] for pt in use]
-        return [pt.V_over_v0 for pt in use], sigmas, [pt.modulation["sigma_sem"] for pt in use]
-    return (
-        [pt.V_over_v0 for pt in points],
-        [pt.sigma_local for pt in points],
-        [pt.sem for pt in points],
-    )
+        return (
+            [pt.V_over_v0 for pt in use],
+            [pt.modulation["sigma"] for pt in use],
+            [pt.modulation["sigma_sem"] for pt in use],
+        )
+    return [pt.V_over_v0 for pt in use], [pt.sigma_local for pt in use], [pt.sem for pt in use]
 
 
-def scan_entry(name: str, spec: dict, points: list[Point]) -> dict:
+def _weighted_mean(y, e) -> dict:
+    """Weighted mean, its error (scaled by sqrt(chi2/dof) when above 1), chi2 and dof."""
+    y, e = np.asarray(y, dtype=float), np.asarray(e, dtype=float)
+    w = 1 / e**2
+    mean = float(np.sum(w * y) / np.sum(w))
+    chi2 = float(np.sum(w * (y - mean) ** 2))
+    dof = len(y) - 1
+    err = math.sqrt(1 / float(np.sum(w)) * (max(1.0, chi2 / dof) if dof > 0 else 1.0))
+    return {"mean": mean, "err": err, "chi2": chi2, "dof": dof}
+
+
+def thermal_comparison(points: list[Point], period: float | None, theory: float) -> dict | None:
+    """Gas against the thermal-target cascade at the same ``V/v0``, and the corrected limit.
+
+    At every rate, ``gas - thermal`` (error: both scatters combined) is what the
+    nonlinear gas adds to the linear theory at that range; the linear theory's own
+    finite-range correction is ``thermal - sigma``, so ``sigma_inf = sigma + the
+    weighted mean of gas - thermal`` (error scaled by ``sqrt(chi2/dof)`` when above 1)
+    is the gas's limit corrected by theory, not by a guessed form.  ``None`` when the
+    points carry no thermal values.
+
+    Examples
+    --------
+    >>> pts = [Point(1e-3, x, 3.2 + 1 / math.log(x), 0.01, None, None, 0.0, None, 4, 0.01,
+    ...              3.2 + 1 / math.log(x) + dy, 0.01) for x, dy in ((100.0, 0.01), (1e3, -0.01))]
+    >>> c = thermal_comparison(pts, None, 3.2)
+    >>> round(c["sigma"], 9), c["dof"], [round(r["z"], 6) for r in c["rates"]]
+    (3.2, 1, [-0.707107, 0.707107])
+    """
+    use = [pt for pt in _usable(points, period) if pt.sigma_thermal is not None]
+    if len(use) < 1:
+        return None
+    _, y, e = _series(use, period)
+    diff = [yi - pt.sigma_thermal for yi, pt in zip(y, use, strict=True)]
+    err = [math.hypot(ei, pt.sem_thermal) for ei, pt in zip(e, use, strict=True)]
+    wm = _weighted_mean(diff, err)
+    rows = [
+        {
+            "rate": pt.rate,
+            "V_over_v0": pt.V_over_v0,
+            "gas": yi,
+            "thermal": pt.sigma_thermal,
+            "thermal_sem": pt.sem_thermal,
+            "gas_minus_thermal": di,
+            "err": ei,
+            "z": di / ei,
+        }
+        for pt, yi, di, ei in zip(use, y, diff, err, strict=True)
+    ]
+    return {
+        "sigma": theory + wm["mean"],
+        "err": wm["err"],
+        "gas_minus_thermal": wm["mean"],
+        "chi2": wm["chi2"],
+        "dof": wm["dof"],
+        "rates": rows,
+    }
+
+
+def ensemble_agreement(ensembles: dict, period: float | None) -> dict:
+    """Two independent ensembles of a scan, rate by rate: differences in combined errors.
+
+    Returns the rows (``diff``, ``err``, ``z``), ``chi2`` (sum of ``z^2``), ``dof`` (the
+    number of rates) and the chi-square p-value: the test that the errors are honest.
+
+    Examples
+    --------
+    >>> a = [Point(1e-3, 100.0, 4.00, 0.03, None, None, 0.0)]
+    >>> b = [Point(1e-3, 100.0, 4.04, 0.04, None, None, 0.0)]
+    >>> r = ensemble_agreement({1: a, 2: b}, None)
+    >>> round(r["rows"][0]["z"], 6), r["dof"]
+    (-0.8, 1)
+    """
+    from scipy.stats import chi2 as chi2_dist
+
+    (ka, a), (kb, b) = sorted(ensembles.items())
+    rates = {pt.rate for pt in _usable(a, period)} & {pt.rate for pt in _usable(b, period)}
+    a = [pt for pt in a if pt.rate in rates]
+    b = [pt for pt in b if pt.rate in rates]
+    _, ya, ea = _series(a, period)
+    _, yb, eb = _series(b, period)
+    rows = []
+    for pa, ya_i, ea_i, yb_i, eb_i in zip(a, ya, ea, yb, eb, strict=True):
+        err = math.hypot(ea_i, eb_i)
+        rows.append({"rate": pa.rate, "diff": ya_i - yb_i, "err": err, "z": (ya_i - yb_i) / err})
+    chi2 = float(sum(r["z"] ** 2 for r in rows))
+    return {
+        "ensembles": [ka, kb],
+        "rows": rows,
+        "chi2": chi2,
+        "dof": len(rows),
+        "p_value": float(chi2_dist.sf(chi2, len(rows))),
+        "max_abs_z": float(max(abs(r["z"]) for r in rows)),
+    }
+
+
+def scan_entry(
+    name: str,
+    spec: dict,
+    points: list[Point],
+    ensembles: dict | None = None,
+    long_range: list | None = None,
+) -> dict:
     """The ``convergence.json`` entry of one scan: points, extrapolation, the fits.
+
+    ``points`` are the rates with every replica of both ensembles pooled;
+    ``ensembles`` (base seed -> points) gives the agreement test of
+    :func:`ensemble_agreement`; ``long_range`` the thermal cascade with a
+    Maxwellian bulk at larger ``V/v0`` (:func:`long_range_thermal`).
+    ``extrapolated`` is the limit corrected by the thermal cascade
+    (:func:`thermal_comparison`) when the points carry it, else the ``1/ln x`` fit.
 
     Examples
     --------
@@ -411,6 +634,7 @@ def scan_entry(name: str, spec: dict, points: list[Point]) -> dict:
     from .scene import scene_from_dict
 
     scene = scene_from_dict(_scene_dict(name, spec, spec["rates"][0], 1, 1))
+    theory = sigma_theory(scene)
     period = spec.get("period")
     x, y, e = _series(points, period)
     power, log = fit_power_correction(x, y, e), fit_log_correction(x, y, e)
@@ -421,30 +645,82 @@ def scan_entry(name: str, spec: dict, points: list[Point]) -> dict:
         )
     else:
         local = "binned MLE of v^-k over the central half of ln(V/v0), [v0 x^(1/4), v0 x^(3/4)]"
+    thermal = thermal_comparison(points, period, theory)
+    replicas = max(pt.replicas for pt in points)
+    if thermal is not None:
+        extrapolated = {"sigma": thermal["sigma"], "err": thermal["err"]}
+        how = (
+            "limit: Eq. (main) + the weighted mean over rates of (gas - thermal-target "
+            "cascade at the same v0, V and window), error scaled by sqrt(chi2/dof) when "
+            "above 1; for comparison a weighted fit sigma_inf + a/ln x (fit_log) and "
+            "sigma_inf + a x^-w (fit_power)"
+        )
+    else:
+        extrapolated = {"sigma": log["sigma"], "err": log["err"]}
+        how = (
+            "extrapolation: weighted fit sigma_inf + a/ln x, error scaled by sqrt(chi2/dof) "
+            "when above 1 (fit_power: sigma_inf + a x^-w with w free, for comparison)"
+        )
+    ens = f"{len(ensembles)} ensembles of " if ensembles else ""
     entry = {
         "d": int(spec["d"]),
         "lam": float(spec["lam"]),
         "r": 0.0,
-        "sigma_theory": sigma_theory(scene),
+        "sigma_theory": theory,
         "points": [
             {"V_over_v0": xi, "sigma_local": yi, "sem": ei}
             for xi, yi, ei in zip(x, y, e, strict=True)
         ],
-        "extrapolated": {"sigma": log["sigma"], "err": log["err"]},
+        "extrapolated": extrapolated,
         "method": (
-            f"driven gas, r = 0, lottery injection, N = {spec['particles']}, one run per "
-            f"rate {spec['rates']} ({spec.get('awards', 4000)} awards measured each); local "
-            f"exponent: {local}, x = V/v0, mean and standard error over 20 time blocks of "
-            "400 snapshots; extrapolation: weighted fit sigma_inf + a/ln x, error scaled by "
-            "sqrt(chi2/dof) when above 1 (fit_power: sigma_inf + a x^-w with w free, for "
-            "comparison)"
+            f"driven gas, r = 0, lottery injection, N = {spec['particles']}, {ens}"
+            f"{replicas} replica(s) per rate {spec['rates']} ({spec.get('awards', 4000)} "
+            f"awards measured each); local exponent: {local}, x = V/v0, per replica the "
+            "mean over 20 time blocks of 400 snapshots; error: the replicas' scatter (the "
+            f"blocks' error kept as sem_blocks); {how}"
         ),
         "fit_power": power,
         "fit_log": log,
         "fit_engine_log": _engine_fit(points),
         "runs": [asdict(pt) for pt in points],
     }
+    if thermal is not None:
+        entry["thermal"] = thermal
+    if ensembles:
+        entry["ensembles"] = ensemble_agreement(ensembles, period)
+        entry["ensemble_runs"] = {
+            str(k): [asdict(pt) for pt in pts] for k, pts in sorted(ensembles.items())
+        }
+    if long_range:
+        entry["long_range_thermal"] = long_range
     return entry
+
+
+def long_range_thermal(spec: dict, ranges=LONG_RANGE, seed: int = 7) -> list[dict]:
+    """The thermal cascade with a Maxwellian bulk (median ``v0 = 1``) at ``V/v0 = ranges``.
+
+    The linear theory's local exponent in the same window as the gas's, where no gas
+    run reaches: it should approach Eq. (main) as ``V/v0`` grows.
+    """
+    from .observe import log_edges
+    from .thermal import maxwellian_bulk, thermal_cascade
+
+    d, period = spec["d"], spec.get("period")
+    rows = []
+    for x in ranges:
+        lo, hi = (4.0, x / 4) if period else central_window(1.0, x)
+        edges = log_edges(1e-6, 1e8, per_decade=10)  # the gas's bins
+        out = thermal_cascade(
+            d, spec["lam"], 0.0, float(x), maxwellian_bulk(d, 1.0, lo / 2), edges,
+            lines=THERMAL_LINES, batches=20, seed=seed,
+        )  # fmt: skip
+        if period:
+            wave = modulation(out["batch_counts"], edges, d, (lo, hi), period)
+            s, sem = wave["sigma"], wave["sigma_sem"]
+        else:
+            s, sem = local_exponent(out["batch_counts"], edges, d, (lo, hi))
+        rows.append({"V_over_v0": float(x), "sigma_local": s, "sem": sem})
+    return rows
 
 
 def _engine_fit(points: list[Point]) -> dict | None:
@@ -499,34 +775,45 @@ def plot_convergence(data: dict, path) -> object:
 def _summary_rows(data: dict) -> list[str]:
     lines = [
         "| scan | sigma (Eq. (main)) | V/v0 range | largest V/v0: local exponent "
-        "| extrapolated (1/ln x) | minus theory | in err units | chi2/dof "
-        "| power fit, w free: sigma_inf, w, chi2/dof | engine series, 1/ln x |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| gas - thermal cascade (weighted mean, chi2/dof) | limit corrected by theory "
+        "| minus Eq. (main) | in err units | two ensembles: chi2/dof, p, max abs z "
+        "| 1/ln x fit (chi2/dof) | power fit, w free: sigma_inf, w, chi2/dof |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, entry in sorted(data["scenes"].items()):
         pts = entry["points"]
         last = max(pts, key=lambda pt: pt["V_over_v0"])
         ext, fp, fl = entry["extrapolated"], entry["fit_power"], entry["fit_log"]
         dev = ext["sigma"] - entry["sigma_theory"]
-        fe = entry.get("fit_engine_log")
-        eng = f"{fe['sigma']:.4f} +- {fe['err']:.4f} ({fe['chi2']:.1f}/{fe['dof']})" if fe else "-"
+        th = entry.get("thermal")
+        th_txt = (
+            f"{th['gas_minus_thermal']:+.4f} +- {th['err']:.4f} ({th['chi2']:.1f}/{th['dof']})"
+            if th
+            else "-"
+        )
+        en = entry.get("ensembles")
+        en_txt = (
+            f"{en['chi2']:.1f}/{en['dof']}, {en['p_value']:.2f}, {en['max_abs_z']:.1f}"
+            if en
+            else "-"
+        )
         lines.append(
             f"| {name} | {entry['sigma_theory']:.4f} "
             f"| {min(pt['V_over_v0'] for pt in pts):.0f} to {last['V_over_v0']:.0f} "
-            f"| {last['sigma_local']:.4f} +- {last['sem']:.4f} "
+            f"| {last['sigma_local']:.4f} +- {last['sem']:.4f} | {th_txt} "
             f"| {ext['sigma']:.4f} +- {ext['err']:.4f} | {dev:+.4f} | {dev / ext['err']:+.1f} "
-            f"| {fl['chi2']:.1f}/{fl['dof']} "
-            f"| {fp['sigma']:.3f} +- {fp['err']:.3g}, {fp['w']:.2f}, {fp['chi2']:.1f}/{fp['dof']} "
-            f"| {eng} |"
+            f"| {en_txt} | {fl['sigma']:.4f} +- {fl['err']:.4f} ({fl['chi2']:.1f}/{fl['dof']}) "
+            f"| {fp['sigma']:.3f} +- {fp['err']:.3g}, {fp['w']:.2f}, {fp['chi2']:.1f}/{fp['dof']} |"
         )
     return lines
 
 
 def _run_rows(data: dict) -> list[str]:
     lines = [
-        "| scan | gamma | V/v0 | local exponent | sem | engine (KS window) | modulation "
-        "(log10 amplitude; sigma with / without) | wall s |",
-        "|---|---|---|---|---|---|---|---|",
+        "| scan | gamma | replicas | V/v0 | local exponent (replica scatter; blocks) "
+        "| thermal cascade | gas - thermal | engine (KS window) | modulation "
+        "(log10 amplitude; sigma with / without) | CPU s |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, entry in sorted(data["scenes"].items()):
         for run in entry["runs"]:
@@ -539,41 +826,131 @@ def _run_rows(data: dict) -> list[str]:
                 if m
                 else "-"
             )
+            blocks = run.get("sem_blocks")
+            err = f"{run['sem']:.4f}" + (f"; {blocks:.4f}" if blocks is not None else "")
+            th = run.get("sigma_thermal")
+            th_txt, gap = "-", "-"
+            if th is not None:
+                th_txt = f"{th:.4f} +- {run['sem_thermal']:.4f}"
+                y, e = (m["sigma"], m["sigma_sem"]) if m else (run["sigma_local"], run["sem"])
+                gap = f"{y - th:+.4f} +- {math.hypot(e, run['sem_thermal']):.4f}"
             lines.append(
-                f"| {name} | {run['rate']:g} | {run['V_over_v0']:.0f} | {run['sigma_local']:.4f} "
-                f"| {run['sem']:.4f} | {eng_txt} | {wave} | {run['wall_seconds']:.0f} |"
+                f"| {name} | {run['rate']:g} | {run.get('replicas', 1)} | {run['V_over_v0']:.0f} "
+                f"| {run['sigma_local']:.4f} +- {err} | {th_txt} | {gap} | {eng_txt} | {wave} "
+                f"| {run['wall_seconds']:.0f} |"
             )
     return lines
 
 
+def _long_range_rows(data: dict) -> list[str]:
+    lines = [
+        "| scan | V/v0 | thermal cascade, Maxwellian bulk: local exponent | minus Eq. (main) |",
+        "|---|---|---|---|",
+    ]
+    for name, entry in sorted(data["scenes"].items()):
+        for row in entry.get("long_range_thermal", []):
+            dev = row["sigma_local"] - entry["sigma_theory"]
+            lines.append(
+                f"| {name} | {row['V_over_v0']:.0f} | {row['sigma_local']:.4f} +- "
+                f"{row['sem']:.4f} | {dev:+.4f} |"
+            )
+    return lines if len(lines) > 2 else []
+
+
 def convergence_markdown(data: dict) -> str:
     """The tables of docs/convergence.md (pure: renders ``data``; example in :func:`scan_entry`)."""
-    return "\n".join([*_summary_rows(data), "", *_run_rows(data)]) + "\n"
+    long = _long_range_rows(data)
+    tables = [*_summary_rows(data), "", *_run_rows(data)]
+    return "\n".join([*tables, "", *long] if long else tables) + "\n"
 
 
-def _load_or_measure(name: str, spec: dict, cache) -> list[Point]:
-    import json
+def replica_tasks(name: str, spec: dict) -> list[tuple]:
+    """Every replica run of a scan: ``(name, spec, rate, seed)``, both ensembles.
+
+    Examples
+    --------
+    >>> tasks = replica_tasks("convergence-2d-maxwell", SCANS["convergence-2d-maxwell"])
+    >>> len(tasks), len({t[3] for t in tasks})  # 5 rates x 2 ensembles x 4 replicas
+    (40, 8)
+    """
+    from .run import replica_seeds
+
+    return [
+        (name, spec, rate, seed)
+        for base in ENSEMBLES
+        for seed in replica_seeds(base, spec["replicas"])
+        for rate in spec["rates"]
+    ]
+
+
+def _task_cost(task: tuple) -> float:
+    """Relative cost of a replica run (its duration times particles; hard spheres 3x)."""
+    _, spec, rate, _ = task
+    return spec.get("awards", 4000) / rate * (3.0 if spec["lam"] else 1.0)
+
+
+def _cache_path(cache, task: tuple):
     from pathlib import Path
 
-    from ..core.atomic import write_atomic
+    name, _, rate, seed = task
+    return Path(cache) / f"{name}-{rate:g}-{seed}.json" if cache else None
 
-    path = Path(cache) / f"{name}.json" if cache else None
-    if path is not None and path.exists():
-        return [Point(**row) for row in json.loads(path.read_text())]
-    points = measure_scan(name, spec, lambda n, pt: print(n, pt, flush=True))
-    if path is not None:
-        write_atomic(path, json.dumps([asdict(pt) for pt in points], indent=1))
-    return points
+
+def run_replicas(tasks: list[tuple], cache=None, workers: int = 2, progress=None) -> dict:
+    """Run (or read from ``cache``) every replica task, largest first; task -> record."""
+    import json
+    from concurrent.futures import as_completed
+
+    from ..core.atomic import write_atomic
+    from ..driven.sweep import owned_pool
+
+    done, todo = {}, []
+    for task in tasks:
+        path = _cache_path(cache, task)
+        if path is not None and path.exists():
+            done[task[0], task[2], task[3]] = json.loads(path.read_text())
+        else:
+            todo.append(task)
+    todo.sort(key=lambda t: -_task_cost(t))
+    with owned_pool(workers) as pool:
+        futures = {pool.submit(measure_replica, t): t for t in todo}
+        for future in as_completed(futures):
+            task, row = futures[future], future.result()
+            done[task[0], task[2], task[3]] = row
+            path = _cache_path(cache, task)
+            if path is not None:
+                write_atomic(path, json.dumps(row, indent=1))
+            if progress:
+                progress(task, row)
+    return done
+
+
+def scan_points(name: str, spec: dict, records: dict) -> tuple[list[Point], dict]:
+    """The pooled points of a scan and its points per ensemble, from the replica records."""
+    from .run import replica_seeds
+
+    per = {
+        base: [
+            combine_point([records[name, rate, s] for s in replica_seeds(base, spec["replicas"])])
+            for rate in spec["rates"]
+        ]
+        for base in ENSEMBLES
+    }
+    seeds = [s for base in ENSEMBLES for s in replica_seeds(base, spec["replicas"])]
+    pooled = [combine_point([records[name, rate, s] for s in seeds]) for rate in spec["rates"]]
+    return pooled, per
 
 
 def main(argv=None) -> int:
-    """Run the scans (one at a time), write convergence.json, the figure and the tables.
+    """Run the scans' replicas, write convergence.json, the figure and the tables.
 
-    ``python -m cascade_theory.sim.convergence [--cache DIR] [--json PATH] [--figure PATH]
-    [--markdown PATH]``; runs already in the cache are not repeated.
+    ``python -m cascade_theory.sim.convergence [--cache DIR] [--workers N] [--json PATH]
+    [--figure PATH] [--markdown PATH]``; replica runs already in the cache are not
+    repeated (one file per run).
     """
     import argparse
     import json
+    import time
     from pathlib import Path
 
     from ..core.atomic import write_atomic
@@ -582,15 +959,36 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="cascade_theory.sim.convergence")
     here = Path(__file__).resolve().parents[1]
     parser.add_argument("--cache", default=None)
+    parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--json", default=str(here / "data" / "convergence.json"))
     parser.add_argument("--figure", default=None)
     parser.add_argument("--markdown", default=None)
     args = parser.parse_args(argv)
-    scenes = {
-        name: scan_entry(name, spec, _load_or_measure(name, spec, args.cache))
-        for name, spec in SCANS.items()
+    if args.cache:
+        Path(args.cache).mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    tasks = [t for name, spec in SCANS.items() for t in replica_tasks(name, spec)]
+    records = run_replicas(
+        tasks,
+        args.cache,
+        args.workers,
+        lambda t, row: print(t[0], t[2], t[3], round(row["wall_seconds"], 1), flush=True),
+    )
+    scenes = {}
+    for name, spec in SCANS.items():
+        pooled, per = scan_points(name, spec, records)
+        scenes[name] = scan_entry(name, spec, pooled, per, long_range_thermal(spec))
+    cpu = sum(row["wall_seconds"] for row in records.values())
+    data = {
+        "_provenance": current_provenance(sorted(SCANS)),
+        "_generation": {
+            "replica_runs": len(records),
+            "cpu_seconds_in_runs": cpu,
+            "wall_seconds_this_call": time.perf_counter() - start,
+            "workers": args.workers,
+        },
+        "scenes": scenes,
     }
-    data = {"_provenance": current_provenance(sorted(SCANS)), "scenes": scenes}
     write_atomic(args.json, json.dumps(data, indent=1, sort_keys=True) + "\n")
     if args.figure:
         plot_convergence(data, args.figure)
