@@ -31,8 +31,9 @@ dwell) to the speed histogram, with the total rate
 
 the target average by Gauss quadrature over the bulk histogram and the angle.
 The next target is drawn from ``F(u) |v - u|^lam`` by rejection from the bulk with
-acceptance ``(|v - u| / (v + |u|))^lam``; the normal from the density
-``|g_hat.n|^lam`` (``mu = (g_hat.n)^2`` is Beta((lam + 1)/2, (d - 1)/2), Eq. (g)).
+acceptance ``(|v - u| / (v + u_cut))^lam`` (a bound that does not depend on ``u``);
+the normal from the density ``|g_hat.n|^lam`` (``mu = (g_hat.n)^2`` is
+Beta((lam + 1)/2, (d - 1)/2), Eq. (g)).
 """
 
 from __future__ import annotations
@@ -207,7 +208,7 @@ def _draw_targets(rng, v: np.ndarray, d: int, lam: float, bulk: Bulk) -> np.ndar
         speed = bulk.sample(rng, todo.size)
         u = speed[:, None] * _random_unit(rng, todo.size, d)
         g = np.sqrt((v[todo] - u[:, 0]) ** 2 + np.sum(u[:, 1:] ** 2, axis=1))
-        ok = rng.random(todo.size) < (g / (v[todo] + speed)) ** lam
+        ok = rng.random(todo.size) < (g / (v[todo] + bulk.u_cut)) ** lam  # a bound free of u
         out[todo[ok]] = u[ok]
         todo = todo[~ok]
     return out
