@@ -306,8 +306,10 @@ def run_cascade(scene: Scene, progress: Callable[[int, int], None] | None = None
             out.update(
                 _species_shares(np.array(species_counts[: len(batch_counts)]), edges, window)
             )
-        if hasattr(model, "local_model"):  # velocity-dependent r: no single exponent
+        if hasattr(model, "local_model") and not interrupted:  # velocity-dependent r
             out["local_slopes"] = local_slopes(counts, edges, model, window)
+        elif hasattr(model, "local_model"):  # Ctrl-C: 13 adiabatic solves would delay the stop
+            out.setdefault("reasons", {})["local_slopes"] = "interrupted: not computed"
     elif scene.observe.get("tail_exponent"):
         out["reasons"] = {"sigma_estimate": "fewer than two completed batches (interrupted)"}
     out["wall_seconds"] = time.perf_counter() - start

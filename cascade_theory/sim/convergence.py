@@ -52,6 +52,7 @@ __all__ = [
     "combine_point",
     "convergence_markdown",
     "ensemble_agreement",
+    "fit_fixed_power",
     "fit_log_correction",
     "fit_power_correction",
     "local_exponent",
@@ -61,6 +62,7 @@ __all__ = [
     "modulated_fit",
     "modulation",
     "plot_convergence",
+    "pooled_exponent",
     "replica_tasks",
     "run_replicas",
     "scan_entry",
@@ -76,13 +78,14 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 # The scans (issue 18, item 2; ensembles and range, issue 28): base scene, injection
 # rates, particles per replica, replicas per ensemble, and the lottery awards of one
 # replica's measured half (the duration per rate follows: awards / (rate N / 2)).  Four
-# replicas of N = 5000 cost what one run of N = 20000 did, over the same duration.
+# replicas of N = 5000 cost what one run of N = 20000 did, over the same duration; each
+# ensemble has eight.
 SCANS: dict = {
     "convergence-2d-maxwell": {
         "d": 2,
         "lam": 0.0,
         "particles": 5000,
-        "replicas": 4,
+        "replicas": 8,
         "awards": 1000,
         "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5],
     },
@@ -90,7 +93,7 @@ SCANS: dict = {
         "d": 2,
         "lam": 1.0,
         "particles": 5000,
-        "replicas": 4,
+        "replicas": 8,
         "awards": 3000,  # 3x: the central window is sparse in hard spheres
         "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 1.5e-6],
     },
@@ -98,7 +101,7 @@ SCANS: dict = {
         "d": 3,
         "lam": 1.0,
         "particles": 5000,
-        "replicas": 4,
+        "replicas": 8,
         "awards": 3000,  # 3x: the central window is sparse in hard spheres
         "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 2.5e-6],
     },
@@ -106,9 +109,9 @@ SCANS: dict = {
         "d": 1,
         "lam": 1.0,
         "particles": 5000,
-        "replicas": 4,
+        "replicas": 8,
         "awards": 1000,
-        "rates": [1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5],
+        "rates": [3e-3, 1e-3, 3e-4, 1e-4, 3e-5],  # V/v0 >= 64: two periods in [4 v0, V/4]
         "period": math.log(2),  # v -> v/2 in a head-on completely inelastic collision
     },
 }
@@ -240,6 +243,33 @@ def local_exponent(
     return float(est.mean()), float(est.std(ddof=1) / math.sqrt(len(est)))
 
 
+def pooled_exponent(
+    counts: np.ndarray, edges: np.ndarray, d: int, window: tuple[float, float], period=None
+) -> float:
+    """``k + d - 1`` fitted once to the pooled ``counts`` in ``window`` (the replicas' estimate).
+
+    One binned maximum-likelihood fit of all the counts of a run, rather than the
+    mean of per-block fits (:func:`local_exponent`): where the window's upper bins
+    hold a few counts per block, the per-block fits are biased (upwards, for a
+    falling power law: tests/sim/test_convergence.py measures it), and their mean
+    keeps the bias however many blocks there are.  The error then comes from the
+    scatter of independent replicas, not from the blocks.
+
+    Examples
+    --------
+    >>> edges = np.logspace(-1, 3, 41)
+    >>> masses = np.diff(edges ** -2.0) / -2.0  # speed density v^-3: sigma = 4 in d = 2
+    >>> round(pooled_exponent(1e6 * masses, edges, 2, (1, 100)), 6)
+    4.0
+    """
+    lo, hi = window
+    idx = np.nonzero((edges[:-1] >= lo * (1 - 1e-12)) & (edges[1:] <= hi * (1 + 1e-12)))[0]
+    if len(idx) < 4:
+        raise ValueError(f"window [{lo:.4g}, {hi:.4g}] holds fewer than 4 bins")
+    sub = edges[idx[0] : idx[-1] + 2]
+    return modulated_fit(np.asarray(counts)[idx[0] : idx[-1] + 1], sub, period)[0] + d - 1
+
+
 def _scene_dict(name: str, spec: dict, rate: float, snapshots: int, seed: int) -> dict:
     awards = spec.get("awards", 4000)  # lottery awards in the measured half
     duration = awards / (rate * spec["particles"] * 0.5)
@@ -267,32 +297,36 @@ def _scene_dict(name: str, spec: dict, rate: float, snapshots: int, seed: int) -
 
 
 def _thermal_local(spec: dict, V: float, v0: float, edges, pooled, seed: int, blocks: int):
-    """The thermal-target cascade's local exponent with the gas replica's bulk, V and window.
+    """The thermal-target cascade beside a gas replica: its pooled and batch estimates.
 
-    The bulk is the replica's own measured speed distribution below ``u_cut``, half the
-    lower edge of the fitting window (so the cascade's sink disturbs nothing in it).
+    Same ``v0``, ``V``, window and estimator as the gas replica; the bulk is the
+    replica's own measured speed distribution below ``u_cut``, half the window's
+    lower edge (so the cascade's sink disturbs nothing in it).  Returns the pooled
+    estimate and the batches' standard error (a cross-check).
     """
     from .thermal import Bulk, thermal_cascade
 
     d, period = spec["d"], spec.get("period")
-    lo, hi = (4 * v0, V / 4) if period else central_window(v0, V)
-    bulk = Bulk(edges, pooled, lo / 2)
+    window = (4 * v0, V / 4) if period else central_window(v0, V)
+    bulk = Bulk(edges, pooled, window[0] / 2)
     out = thermal_cascade(
         d, spec["lam"], 0.0, V, bulk, edges, lines=THERMAL_LINES, batches=blocks, seed=seed
     )
-    if period:
-        wave = modulation(out["batch_counts"], edges, d, (lo, hi), period)
-        return wave["sigma"], wave["sigma_sem"]
-    return local_exponent(out["batch_counts"], edges, d, (lo, hi))
+    counts = out["batch_counts"]
+    _, sem = local_exponent(counts, edges, d, window, period)
+    return pooled_exponent(counts.sum(axis=0), edges, d, window, period), sem
 
 
 def measure_replica(task: tuple) -> dict:
     """One gas replica of one rate, and the thermal-target cascade beside it.
 
     ``task = (name, spec, rate, seed)``.  Returns the replica's ``V_over_v0``, its
-    local exponent (block mean) and block error, the engine's own estimate, the
-    modulation fit (with a period), the thermal cascade's local exponent at the same
-    ``v0``, ``V`` and window (``sigma_thermal``, ``sem_thermal``) and the seconds.
+    local exponent (:func:`pooled_exponent` over the window: the central half of
+    ``ln(V/v0)``, or with a period ``[4 v0, V/4]`` and the modulation fitted), the
+    block mean and error of the same fit over 20 time blocks (a cross-check), the
+    engine's own estimate, the modulation per block (with a period), the thermal
+    cascade's pooled local exponent at the same ``v0``, ``V`` and window, the pooled
+    speed histogram and the seconds.
     """
     import time
 
@@ -308,24 +342,28 @@ def measure_replica(task: tuple) -> dict:
     block_counts = np.array([b.sum(axis=0) for b in np.array_split(snaps, blocks)])
     v0, V = res["v0"], res["V"]
     period = spec.get("period")
-    s, sem = local_exponent(block_counts, edges, spec["d"], central_window(v0, V), period)
-    wave = modulation(block_counts, edges, spec["d"], (4 * v0, V / 4), period) if period else None
+    window = (4 * v0, V / 4) if period else central_window(v0, V)
+    pooled = snaps.sum(axis=0)
+    s = pooled_exponent(pooled, edges, spec["d"], window, period)
+    s_blocks, sem_blocks = local_exponent(block_counts, edges, spec["d"], window, period)
+    wave = modulation(block_counts, edges, spec["d"], window, period) if period else None
     gas_seconds = time.perf_counter() - start
-    th, th_sem = _thermal_local(spec, V, v0, edges, snaps.sum(axis=0), seed, blocks)
+    th, th_sem = _thermal_local(spec, V, v0, edges, pooled, seed, blocks)
     return {
         "rate": rate,
         "seed": seed,
         "V_over_v0": V / v0,
         "v0": v0,
         "V": V,
-        "pooled_counts": snaps.sum(axis=0).tolist(),  # the bulk of the thermal cascade
+        "pooled_counts": pooled.tolist(),  # the bulk of the thermal cascade
         "sigma_local": s,
-        "sem": sem,
+        "sigma_blocks": s_blocks,
+        "sem_blocks": sem_blocks,
         "sigma_engine": res.get("sigma_estimate"),
         "sem_engine": res.get("sigma_sem"),
         "modulation": wave,
         "sigma_thermal": th,
-        "sem_thermal": th_sem,
+        "sem_thermal_batches": th_sem,
         "gas_seconds": gas_seconds,
         "wall_seconds": time.perf_counter() - start,
     }
@@ -341,9 +379,9 @@ def combine_point(rows: list[dict]) -> Point:
 
     Examples
     --------
-    >>> rows = [{"rate": 1e-3, "V_over_v0": 100.0, "sigma_local": s, "sem": 0.02,
+    >>> rows = [{"rate": 1e-3, "V_over_v0": 100.0, "sigma_local": s, "sem_blocks": 0.02,
     ...          "sigma_engine": None, "sem_engine": None, "modulation": None,
-    ...          "sigma_thermal": s - 0.01, "sem_thermal": 0.01, "wall_seconds": 1.0}
+    ...          "sigma_thermal": s - 0.01, "wall_seconds": 1.0}
     ...         for s in (4.0, 4.1, 4.2, 4.1)]
     >>> pt = combine_point(rows)
     >>> round(pt.sigma_local, 9), round(pt.sem, 9), round(pt.sem_blocks, 9), pt.replicas
@@ -364,7 +402,7 @@ def combine_point(rows: list[dict]) -> Point:
         for key in ("sigma", "sigma_plain", "amplitude"):
             wave[key], wave[f"{key}_sem"] = _mean_sem([r["modulation"][key] for r in rows])
         wave["phase"] = float(np.mean([r["modulation"]["phase"] for r in rows]))
-    blocks = math.sqrt(float(np.mean([r["sem"] ** 2 for r in rows])) / R)
+    blocks = math.sqrt(float(np.mean([r["sem_blocks"] ** 2 for r in rows])) / R)
     wall = float(sum(r["wall_seconds"] for r in rows))
     return Point(rows[0]["rate"], x, s, sem, *engine, wall, wave, R, blocks, th, th_sem)
 
@@ -412,6 +450,39 @@ def fit_power_correction(x, y, sem) -> dict:
         "err": _scaled_error(cov, chi2, dof),
         "a": float(par[1]),
         "w": float(par[2]),
+        "chi2": chi2,
+        "dof": dof,
+    }
+
+
+def fit_fixed_power(x, y, sem, w) -> dict:
+    """Fit ``y = s_inf + a x^-w`` (or ``+ sum_i a_i x^-w_i``), the ``w`` fixed.
+
+    Weighted linear least squares.  The form of the finite-range correction derived
+    in :mod:`cascade_theory.driven.corrections` (``w`` from :func:`~cascade_theory.
+    driven.corrections.window_exponents`); the error is scaled by ``sqrt(chi^2/dof)``
+    when that exceeds 1.  ``a`` is the first amplitude (``amplitudes`` all of them).
+
+    Examples
+    --------
+    >>> x = np.array([100.0, 1000, 10000])
+    >>> fit = fit_fixed_power(x, 3.2 + 0.4 * x**-0.3, np.full(3, 1e-3), 0.3)
+    >>> round(fit["sigma"], 9), round(fit["a"], 9), fit["w"], fit["dof"]
+    (3.2, 0.4, 0.3, 1)
+    """
+    x, y, sem = (np.asarray(v, dtype=float) for v in (x, y, sem))
+    ws = [float(v) for v in np.atleast_1d(w)]
+    A = np.column_stack([np.ones_like(x), *(x**-wi for wi in ws)]) / sem[:, None]
+    par, *_ = np.linalg.lstsq(A, y / sem, rcond=None)
+    cov = np.linalg.inv(A.T @ A)
+    chi2 = float(np.sum((A @ par - y / sem) ** 2))
+    dof = len(x) - 1 - len(ws)
+    return {
+        "sigma": float(par[0]),
+        "err": _scaled_error(cov, chi2, dof),
+        "a": float(par[1]),
+        "amplitudes": [float(v) for v in par[1:]],
+        "w": ws[0] if np.ndim(w) == 0 else ws,
         "chi2": chi2,
         "dof": dof,
     }
@@ -490,19 +561,12 @@ def _usable(points: list[Point], period: float | None) -> list[Point]:
 
 
 def _series(points: list[Point], period: float | None):
-    """(x, sigma, sem) of a scan; with a period, the modulated fit over [4 v0, V/4].
+    """(x, sigma, sem) of a scan's usable points (with a period, x >= 64: :func:`_usable`).
 
-    With a period, only runs whose window ``[4 v0, V/4]`` spans at least two periods
-    (``V/v0 >= 16 e^(2 P)``, 64 for ``P = ln 2``) are used: over a shorter window the
-    modulation and the slope cannot be told apart.
+    With a period the local exponent is the modulated fit over ``[4 v0, V/4]``, and a
+    window shorter than two periods cannot tell the modulation from the slope.
     """
     use = _usable(points, period)
-    if period:
-        return (
-            [pt.V_over_v0 for pt in use],
-            [pt.modulation["sigma"] for pt in use],
-            [pt.modulation["sigma_sem"] for pt in use],
-        )
     return [pt.V_over_v0 for pt in use], [pt.sigma_local for pt in use], [pt.sem for pt in use]
 
 
@@ -608,6 +672,7 @@ def scan_entry(
     points: list[Point],
     ensembles: dict | None = None,
     long_range: list | None = None,
+    exponents: dict | None = None,
 ) -> dict:
     """The ``convergence.json`` entry of one scan: points, extrapolation, the fits.
 
@@ -615,8 +680,10 @@ def scan_entry(
     ``ensembles`` (base seed -> points) gives the agreement test of
     :func:`ensemble_agreement`; ``long_range`` the thermal cascade with a
     Maxwellian bulk at larger ``V/v0`` (:func:`long_range_thermal`).
-    ``extrapolated`` is the limit corrected by the thermal cascade
-    (:func:`thermal_comparison`) when the points carry it, else the ``1/ln x`` fit.
+    ``exponents`` (:func:`~cascade_theory.driven.corrections.window_exponents`) gives
+    the derived form ``sigma_inf + a x^-w`` (``fit_theory``), which is then
+    ``extrapolated``; without it the ``1/ln x`` fit is.  The thermal cascade's
+    comparison (:func:`thermal_comparison`) is reported beside it, an independent check.
 
     Examples
     --------
@@ -647,13 +714,17 @@ def scan_entry(
         local = "binned MLE of v^-k over the central half of ln(V/v0), [v0 x^(1/4), v0 x^(3/4)]"
     thermal = thermal_comparison(points, period, theory)
     replicas = max(pt.replicas for pt in points)
-    if thermal is not None:
-        extrapolated = {"sigma": thermal["sigma"], "err": thermal["err"]}
+    theory_fit = None
+    if exponents is not None:
+        theory_fit = fit_fixed_power(x, y, e, exponents["leading"])
+        extrapolated = {"sigma": theory_fit["sigma"], "err": theory_fit["err"]}
         how = (
-            "limit: Eq. (main) + the weighted mean over rates of (gas - thermal-target "
-            "cascade at the same v0, V and window), error scaled by sqrt(chi2/dof) when "
-            "above 1; for comparison a weighted fit sigma_inf + a/ln x (fit_log) and "
-            "sigma_inf + a x^-w (fit_power)"
+            f"extrapolation: weighted fit sigma_inf + a x^-w with w = {exponents['leading']:.4f} "
+            "derived (driven.corrections.window_exponents: the smallest of the core 1/2, the "
+            "nonlinear (sigma - d)/4 and the injection end (s - Re kappa_1)/4), error scaled "
+            "by sqrt(chi2/dof) when above 1; beside it, the gas against the thermal-target "
+            "cascade at the same v0, V and window (thermal), and for comparison the fits "
+            "sigma_inf + a/ln x (fit_log) and sigma_inf + a x^-w, w free (fit_power)"
         )
     else:
         extrapolated = {"sigma": log["sigma"], "err": log["err"]}
@@ -686,6 +757,9 @@ def scan_entry(
     }
     if thermal is not None:
         entry["thermal"] = thermal
+    if theory_fit is not None:
+        entry["fit_theory"] = theory_fit
+        entry["window_exponents"] = exponents
     if ensembles:
         entry["ensembles"] = ensemble_agreement(ensembles, period)
         entry["ensemble_runs"] = {
@@ -714,11 +788,8 @@ def long_range_thermal(spec: dict, ranges=LONG_RANGE, seed: int = 7) -> list[dic
             d, spec["lam"], 0.0, float(x), maxwellian_bulk(d, 1.0, lo / 2), edges,
             lines=THERMAL_LINES, batches=20, seed=seed,
         )  # fmt: skip
-        if period:
-            wave = modulation(out["batch_counts"], edges, d, (lo, hi), period)
-            s, sem = wave["sigma"], wave["sigma_sem"]
-        else:
-            s, sem = local_exponent(out["batch_counts"], edges, d, (lo, hi))
+        s = pooled_exponent(out["batch_counts"].sum(axis=0), edges, d, (lo, hi), period)
+        _, sem = local_exponent(out["batch_counts"], edges, d, (lo, hi), period)
         rows.append({"V_over_v0": float(x), "sigma_local": s, "sem": sem})
     return rows
 
@@ -736,47 +807,61 @@ def _engine_fit(points: list[Point]) -> dict | None:
 
 
 def plot_convergence(data: dict, path) -> object:
-    """Figure: local exponent minus Eq. (main) against V/v0, with the fitted approach."""
+    """Figure: the gas and the thermal-target cascade against V/v0, and their difference.
+
+    Left: local exponent minus Eq. (main), the gas (filled, with the derived fit
+    ``sigma_inf + a x^-w`` when present, else ``1/ln x``) and the thermal cascade at the
+    same ``v0``, ``V`` and window (open), and the thermal cascade with a Maxwellian bulk
+    at larger ranges (crosses).  Right: gas minus thermal cascade, rate by rate.
+    """
     from ..core.figure_io import pyplot, save
 
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4.8))
     for k, (name, entry) in enumerate(sorted(data["scenes"].items())):
-        colour = f"C{k}"
+        colour, label = f"C{k}", name.removeprefix("convergence-")
+        th0 = entry["sigma_theory"]
         x = np.array([pt["V_over_v0"] for pt in entry["points"]])
-        y = np.array([pt["sigma_local"] for pt in entry["points"]]) - entry["sigma_theory"]
+        y = np.array([pt["sigma_local"] for pt in entry["points"]]) - th0
         e = np.array([pt["sem"] for pt in entry["points"]])
-        label = name.removeprefix("convergence-")
-        ax.errorbar(x, y, yerr=e, fmt="o", color=colour, label=label, capsize=2)
-        fit = entry["fit_log"]
+        ax.errorbar(x, y, yerr=e, fmt="o", color=colour, label=f"{label}: gas", capsize=2)
+        fit = entry.get("fit_theory") or entry["fit_log"]
         grid = np.logspace(math.log10(x.min()), 5, 100)
-        ax.plot(
-            grid, fit["sigma"] + fit["a"] / np.log(grid) - entry["sigma_theory"], color=colour, lw=1
-        )
-        ext = entry["extrapolated"]
-        ax.errorbar(
-            [3e5 * 1.25**k],  # the limit, drawn at the right edge (x = infinity)
-            [ext["sigma"] - entry["sigma_theory"]],
-            yerr=[ext["err"]],
-            fmt="s",
-            color=colour,
-            capsize=3,
-        )
-    ax.axhline(0, color="k", lw=0.8)
-    ax.set_xscale("log")
-    ax.axvline(1.5e5, color="0.6", lw=0.6, ls=":")
-    ax.set_xlabel("V / v0 (squares at the right: the extrapolation to V/v0 = infinity)")
-    ax.set_ylabel("sigma_local - sigma (Eq. (main))")
-    ax.set_title("Driven gas: local tail exponent against the range; lines: fits a + b/ln x")
-    ax.legend(fontsize=8)
+        shape = grid ** -fit["w"] if "fit_theory" in entry else 1 / np.log(grid)
+        ax.plot(grid, fit["sigma"] + fit["a"] * shape - th0, color=colour, lw=1)
+        thermal = entry.get("thermal")
+        if thermal:
+            tx = np.array([r["V_over_v0"] for r in thermal["rates"]])
+            ty = np.array([r["thermal"] for r in thermal["rates"]]) - th0
+            te = np.array([r["thermal_sem"] for r in thermal["rates"]])
+            ax.errorbar(tx * 1.06, ty, yerr=te, fmt="o", mfc="none", color=colour, capsize=2)
+            d = np.array([r["gas_minus_thermal"] for r in thermal["rates"]])
+            de = np.array([r["err"] for r in thermal["rates"]])
+            bx.errorbar(tx * (1 + 0.05 * k), d, yerr=de, fmt="o", color=colour, label=label)
+        long = entry.get("long_range_thermal", [])
+        if long:
+            lx = [r["V_over_v0"] for r in long]
+            ly = [r["sigma_local"] - th0 for r in long]
+            ax.errorbar(lx, ly, yerr=[r["sem"] for r in long], fmt="x", color=colour, capsize=2)
+    for a in (ax, bx):
+        a.axhline(0, color="k", lw=0.8)
+        a.set_xscale("log")
+        a.set_xlabel("V / v0")
+    ax.set_ylabel("local exponent - sigma (Eq. (main))")
+    ax.set_title("filled: gas; open: thermal cascade, same v0, V; x: Maxwellian bulk", fontsize=9)
+    ax.legend(fontsize=7)
+    bx.set_ylabel("gas - thermal-target cascade")
+    bx.set_title("what the nonlinear gas adds to the linear theory", fontsize=9)
+    bx.legend(fontsize=7)
     return save(fig, path)
 
 
 def _summary_rows(data: dict) -> list[str]:
     lines = [
         "| scan | sigma (Eq. (main)) | V/v0 range | largest V/v0: local exponent "
-        "| gas - thermal cascade (weighted mean, chi2/dof) | limit corrected by theory "
-        "| minus Eq. (main) | in err units | two ensembles: chi2/dof, p, max abs z "
+        "| gas - thermal cascade (weighted mean, chi2/dof) | extrapolated (derived form "
+        "sigma_inf + a x^-w; w) | minus Eq. (main) | in err units "
+        "| two ensembles: chi2/dof, p, max abs z "
         "| 1/ln x fit (chi2/dof) | power fit, w free: sigma_inf, w, chi2/dof |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -791,6 +876,8 @@ def _summary_rows(data: dict) -> list[str]:
             if th
             else "-"
         )
+        ft = entry.get("fit_theory")
+        w_txt = f"; {ft['w']:.3f} ({ft['chi2']:.1f}/{ft['dof']})" if ft else " (1/ln x)"
         en = entry.get("ensembles")
         en_txt = (
             f"{en['chi2']:.1f}/{en['dof']}, {en['p_value']:.2f}, {en['max_abs_z']:.1f}"
@@ -801,7 +888,8 @@ def _summary_rows(data: dict) -> list[str]:
             f"| {name} | {entry['sigma_theory']:.4f} "
             f"| {min(pt['V_over_v0'] for pt in pts):.0f} to {last['V_over_v0']:.0f} "
             f"| {last['sigma_local']:.4f} +- {last['sem']:.4f} | {th_txt} "
-            f"| {ext['sigma']:.4f} +- {ext['err']:.4f} | {dev:+.4f} | {dev / ext['err']:+.1f} "
+            f"| {ext['sigma']:.4f} +- {ext['err']:.4f}{w_txt} | {dev:+.4f} "
+            f"| {dev / ext['err']:+.1f} "
             f"| {en_txt} | {fl['sigma']:.4f} +- {fl['err']:.4f} ({fl['chi2']:.1f}/{fl['dof']}) "
             f"| {fp['sigma']:.3f} +- {fp['err']:.3g}, {fp['w']:.2f}, {fp['chi2']:.1f}/{fp['dof']} |"
         )
@@ -832,8 +920,8 @@ def _run_rows(data: dict) -> list[str]:
             th_txt, gap = "-", "-"
             if th is not None:
                 th_txt = f"{th:.4f} +- {run['sem_thermal']:.4f}"
-                y, e = (m["sigma"], m["sigma_sem"]) if m else (run["sigma_local"], run["sem"])
-                gap = f"{y - th:+.4f} +- {math.hypot(e, run['sem_thermal']):.4f}"
+                err_gap = math.hypot(run["sem"], run["sem_thermal"])
+                gap = f"{run['sigma_local'] - th:+.4f} +- {err_gap:.4f}"
             lines.append(
                 f"| {name} | {run['rate']:g} | {run.get('replicas', 1)} | {run['V_over_v0']:.0f} "
                 f"| {run['sigma_local']:.4f} +- {err} | {th_txt} | {gap} | {eng_txt} | {wave} "
@@ -870,8 +958,8 @@ def replica_tasks(name: str, spec: dict) -> list[tuple]:
     Examples
     --------
     >>> tasks = replica_tasks("convergence-2d-maxwell", SCANS["convergence-2d-maxwell"])
-    >>> len(tasks), len({t[3] for t in tasks})  # 5 rates x 2 ensembles x 4 replicas
-    (40, 8)
+    >>> len(tasks), len({t[3] for t in tasks})  # 5 rates x 2 ensembles x 8 replicas
+    (80, 16)
     """
     from .run import replica_seeds
 
@@ -954,6 +1042,7 @@ def main(argv=None) -> int:
     from pathlib import Path
 
     from ..core.atomic import write_atomic
+    from ..driven.corrections import window_exponents
     from .provenance import current_provenance
 
     parser = argparse.ArgumentParser(prog="cascade_theory.sim.convergence")
@@ -977,7 +1066,8 @@ def main(argv=None) -> int:
     scenes = {}
     for name, spec in SCANS.items():
         pooled, per = scan_points(name, spec, records)
-        scenes[name] = scan_entry(name, spec, pooled, per, long_range_thermal(spec))
+        exponents = window_exponents(spec["d"], spec["lam"], 0)
+        scenes[name] = scan_entry(name, spec, pooled, per, long_range_thermal(spec), exponents)
     cpu = sum(row["wall_seconds"] for row in records.values())
     data = {
         "_provenance": current_provenance(sorted(SCANS)),

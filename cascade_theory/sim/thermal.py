@@ -6,7 +6,7 @@ targets move: a line of speed ``v`` meets a target ``u`` drawn from a given bulk
 distribution (the driven gas's own measured speeds, or a Maxwellian), at the rate
 of the gas kernel ``<|(v - u).n|^lam>_n``, and the collision is Eq. (rule) in full,
 
-    v' = v - p (g.n) n,   u' = u + p (g.n) n,   g = v - u,   p = (1 + r)/2,
+    v' = v - (1 - p) (g.n) n,   u' = u + (1 - p) (g.n) n,   g = v - u,   r = 1 - 2p,
 
 both outgoing particles continuing as lines (as ``alpha v`` and ``beta v`` do in
 Eq. (cp)).  Only the targets' motion is added: collisions between two fast
@@ -184,7 +184,7 @@ def collide(rng: np.random.Generator, v: np.ndarray, u: np.ndarray, lam: float, 
     True
     """
     n_pairs, d = v.shape
-    p = (1 + r) / 2
+    p = (1 - r) / 2  # r = 1 - 2p, as in the paper
     g = v - u
     gn = np.linalg.norm(g, axis=1)
     ghat = g / np.where(gn > 0, gn, 1.0)[:, None]
@@ -196,7 +196,7 @@ def collide(rng: np.random.Generator, v: np.ndarray, u: np.ndarray, lam: float, 
         e -= np.sum(e * ghat, axis=1, keepdims=True) * ghat  # perpendicular to g
         e /= np.maximum(np.linalg.norm(e, axis=1, keepdims=True), 1e-300)
         n = np.sqrt(mu)[:, None] * ghat + np.sqrt(1 - mu)[:, None] * e
-    kick = p * np.sum(g * n, axis=1, keepdims=True) * n  # Eq. (rule)
+    kick = (1 - p) * np.sum(g * n, axis=1, keepdims=True) * n  # Eq. (rule)
     return v - kick, u + kick
 
 

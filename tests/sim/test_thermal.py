@@ -33,9 +33,9 @@ def test_collision_conserves_momentum_and_dissipates_the_rule_energy(d, r):
     v, u = rng.standard_normal((500, d)) * 3, rng.standard_normal((500, d))
     v2, u2 = collide(rng, v, u, 1.0, r)
     assert np.allclose(v2 + u2, v + u, atol=1e-12)  # momentum, Eq. (rule)
-    p = (1 + r) / 2
-    kick = v - v2  # = p (g.n) n
-    gn2 = np.sum(kick**2, axis=1) / p**2  # (g.n)^2
+    p = (1 - r) / 2  # the paper's r = 1 - 2p
+    kick = v - v2  # = (1 - p) (g.n) n
+    gn2 = np.sum(kick**2, axis=1) / (1 - p) ** 2  # (g.n)^2
     loss = 0.5 * (np.sum(v**2 + u**2, axis=1) - np.sum(v2**2 + u2**2, axis=1))
     assert np.allclose(loss, (1 - r**2) / 4 * gn2, rtol=1e-9, atol=1e-12)  # energy, Eq. (rule)
 
@@ -47,7 +47,7 @@ def test_normal_follows_the_rate_weighted_angle_law(d, lam):
     n = 40000
     v, u = rng.standard_normal((n, d)), np.zeros((n, d))
     v2, _ = collide(rng, v, u, lam, 0.0)
-    mu = np.sum((v - v2) ** 2, axis=1) / (0.5**2 * np.sum(v**2, axis=1))
+    mu = np.sum((v - v2) ** 2, axis=1) / (0.5**2 * np.sum(v**2, axis=1))  # r = 0: 1 - p = 1/2
     a, b = (lam + 1) / 2, (d - 1) / 2
     mean, sd = a / (a + b), math.sqrt(a * b / ((a + b) ** 2 * (a + b + 1)))
     assert abs(mu.mean() - mean) < 4 * sd / math.sqrt(n)

@@ -143,3 +143,20 @@ def test_cli_sigma_refuses_a_velocity_dependent_law(cli):
     assert result.returncode == 2
     assert err.count("\n") == 1 and err.startswith("cascade-theory: error: r = viscoelastic:9/10:0")
     assert "Traceback" not in err
+
+
+def test_interrupted_viscoelastic_cascade_skips_the_local_slopes():
+    # Ctrl-C after two batches: the partial result says why it has no local slopes (13
+    # adiabatic solves of several seconds each would otherwise delay the stop)
+    from cascade_theory.sim.cascade import run_cascade
+    from cascade_theory.sim.scene import load_scene
+
+    def stop_after_two(done, total):
+        if done == 2:
+            raise KeyboardInterrupt
+
+    scene = load_scene("cascade-3d-viscoelastic")
+    res = run_cascade(scene, stop_after_two)
+    assert res["partial"] and "local_slopes" not in res
+    assert res["reasons"]["local_slopes"] == "interrupted: not computed"
+    assert res["lines"] == 2 * (scene.lines // scene.batches)  # the two completed batches
