@@ -179,6 +179,25 @@ class ConvergenceScene:
     extrapolated: float
     err: float | None
     method: str
+    ensemble_p: float | None = None  # two independent ensembles: chi-square p of their gaps
+    ensemble_max_z: float | None = None
+    gas_minus_thermal: float | None = None  # weighted mean over rates, with its error
+    gas_minus_thermal_err: float | None = None
+    thermal_chi2_dof: tuple[float, int] | None = None
+
+
+def _optional(raw: dict) -> dict:
+    """The ensemble and thermal-cascade entries of a scan (issue 28), where present."""
+    out: dict = {}
+    if ens := raw.get("ensembles"):
+        out.update(ensemble_p=float(ens["p_value"]), ensemble_max_z=float(ens["max_abs_z"]))
+    if th := raw.get("thermal"):
+        out.update(
+            gas_minus_thermal=float(th["gas_minus_thermal"]),
+            gas_minus_thermal_err=float(th["err"]),
+            thermal_chi2_dof=(float(th["chi2"]), int(th["dof"])),
+        )
+    return out
 
 
 def _scene(name: str, raw: dict) -> ConvergenceScene:
@@ -197,6 +216,7 @@ def _scene(name: str, raw: dict) -> ConvergenceScene:
         float(ext["sigma"]),
         None if err is None else float(err),
         str(raw["method"]),
+        **_optional(raw),
     )
 
 

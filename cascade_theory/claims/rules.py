@@ -25,6 +25,7 @@ __all__ = [
     "convergence_status",
     "coverage_status",
     "derivation_status",
+    "ensembles_status",
     "evidence_status",
     "holds_status",
     "independent_check_status",
@@ -119,6 +120,26 @@ def cited_status(check: bool | None, reason: str = "") -> tuple[Status, str]:
     if check is None:
         return U, reason
     return (A, "") if check else (D, reason)
+
+
+@rule(A, Q)
+def ensembles_status(p_value: float | None, alpha: float = 0.01) -> tuple[Status, str]:
+    """Two independent ensembles of a scan against each other: their errors confirmed or not.
+
+    The chi-square p-value of the ensembles' differences in their combined errors
+    (:func:`~cascade_theory.sim.convergence.ensemble_agreement`); below ``alpha`` the
+    errors are not confirmed, and a comparison made with them is at most qualified.
+
+    Examples
+    --------
+    >>> ensembles_status(0.3).status, ensembles_status(0.002).status
+    (<Status.AGREES: 'agrees'>, <Status.QUALIFIED: 'qualified'>)
+    """
+    if _unknown(p_value):
+        return Q, "no second ensemble: the errors are not confirmed"
+    if p_value < alpha:
+        return Q, f"the two ensembles differ (chi-square p = {p_value:.2g}): errors not confirmed"
+    return A, ""
 
 
 @rule(A, Q, D)

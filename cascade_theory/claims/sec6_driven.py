@@ -31,6 +31,7 @@ from .rules import (
     combine,
     convergence_status,
     coverage_status,
+    ensembles_status,
     evidence_status,
     interval_status,
     printed_value_status,
@@ -98,8 +99,43 @@ def _scene_verdicts(ev: Evidence) -> tuple[list[str], list[Verdict], list[str], 
     return rows, verdicts, notes, worst
 
 
-def sigma_agreement_claim(path: Path = VALIDATION) -> Claim:
-    """The claim ``sim-sigma-agreement`` from the validation evidence at ``path``.
+def _ensemble_levels(convergence: Path) -> tuple[list[str], list[Verdict], Verdict | None]:
+    """Per scan of the ensembles (issue 28): the level at which gas and Eq. (main) agree.
+
+    At the largest ``V/v0`` of the scan, the ensemble's local exponent against Eq. (main)
+    (agrees within 2 errors, disagrees beyond 3), and the extrapolation beside it.
+    """
+    loaded = load_convergence(convergence)
+    if loaded is None or not loaded[0]:
+        return [], [], None
+    scenes, provenance = loaded
+    rows, verdicts = [], []
+    for s in scenes:
+        last = max(s.points, key=lambda p: p.V_over_v0)
+        dev = last.sigma_local - s.sigma_theory
+        v = combine(
+            [
+                convergence_status(last.sigma_local, last.sem, s.sigma_theory),
+                ensembles_status(s.ensemble_p),
+            ]
+        )
+        verdicts.append(v._replace(reason=f"{s.name} at V/v0 = {last.V_over_v0:.0f}: {v.reason}"))
+        rows.append(
+            f"{s.name}: at V/v0 = {last.V_over_v0:.0f} the ensemble gives {last.sigma_local:.4f} "
+            f"+- {last.sem:.4f}, {dev:+.4f} ({100 * dev / s.sigma_theory:+.2f}%, "
+            f"{dev / last.sem:+.1f} err) from {s.sigma_theory:.4f}; extrapolated "
+            f"{s.extrapolated - s.sigma_theory:+.4f}"
+            + ("" if s.err is None else f" +- {s.err:.4f}")
+        )
+    return rows, verdicts, provenance_status(stale_reasons(provenance))
+
+
+def sigma_agreement_claim(path: Path = VALIDATION, convergence: Path = CONVERGENCE) -> Claim:
+    """The claim ``sim-sigma-agreement`` from the validation evidence and the ensembles.
+
+    The validation scenes (one run each, 95% intervals) and, where the convergence
+    file holds them, the two-ensemble scans of 1D, 2D Maxwell, 2D and 3D hard
+    spheres: for each, the level at which gas and theory agree at its largest range.
 
     Examples
     --------
@@ -110,25 +146,30 @@ def sigma_agreement_claim(path: Path = VALIDATION) -> Claim:
         "Monte Carlo simulations of completely inelastic Maxwell molecules and hard "
         "spheres in 1D and 2D: the tail exponent agrees excellently with Eq. (main)."
     )
+    levels, level_verdicts, level_cap = _ensemble_levels(convergence)
 
     def build(ev: Evidence) -> Claim:
         rows, verdicts, notes, worst = _scene_verdicts(ev)
         present = [n for n in _DRIVEN if ev.scenes.get(n, {}).get("sigma_estimate") is not None]
         coverage = coverage_status(present, _DRIVEN)
-        verdict = combine([*verdicts, coverage])
+        cap = [level_cap] if levels else []  # the convergence file's own provenance
+        verdict = combine([*verdicts, coverage, *level_verdicts, *cap])
         if coverage.reason:
             notes.append(coverage.reason)
+        notes.extend(v.reason for v in level_verdicts if v.status != "agrees")
         return Claim(
             "sim-sigma-agreement",
             "VI",
             statement,
             None,
-            "; ".join(rows),
+            "; ".join([*rows, *levels]),
             verdict,
-            "statistical: nonlinear DSMC (cascade_theory/data/validation.json), 95% intervals",
-            f"The largest deviation from Eq. (main) is {100 * worst:.2f}%; "
+            "statistical: nonlinear DSMC (cascade_theory/data/validation.json), 95% intervals; "
+            "the two-ensemble gamma scans (cascade_theory/data/convergence.json, "
+            "docs/convergence.md): the local exponent at each scan's largest V/v0",
+            f"The largest deviation of a validation scene from Eq. (main) is {100 * worst:.2f}%; "
             + (
-                f"not confirmed for {', '.join(notes)}; "
+                f"not confirmed for {'; '.join(notes)}; "
                 if notes
                 else "every statistical interval covers the theory; "
             )
@@ -315,12 +356,39 @@ _CONVERGENCE_STATEMENT = (
 )
 
 
+def _scan_row(s) -> str:
+    """One scan's evidence: its range, the extrapolation, the ensembles and the thermal cascade."""
+    pts = sorted(s.points, key=lambda p: p.V_over_v0)
+    span = (
+        f"local sigma {pts[0].sigma_local:.4f} at V/v0 = {pts[0].V_over_v0:.3g} to "
+        f"{pts[-1].sigma_local:.4f} +- {pts[-1].sem:.4f} at {pts[-1].V_over_v0:.3g}; "
+        if pts
+        else ""
+    )
+    err = "unknown" if s.err is None else f"{s.err:.4f}"
+    dev = "" if s.err is None else f" ({(s.extrapolated - s.sigma_theory) / s.err:+.1f} err)"
+    row = (
+        f"{s.name} (d = {s.d}, lam = {s.lam:g}, r = {s.r:g}): {span}extrapolated "
+        f"{s.extrapolated:.4f} +- {err} vs {s.sigma_theory:.4f}{dev}"
+    )
+    if s.ensemble_p is not None:
+        row += f"; two ensembles: p = {s.ensemble_p:.2g}, max |z| = {s.ensemble_max_z:.1f}"
+    if s.gas_minus_thermal is not None:
+        chi2, dof = s.thermal_chi2_dof
+        row += (
+            f"; gas - thermal-target cascade {s.gas_minus_thermal:+.4f} +- "
+            f"{s.gas_minus_thermal_err:.4f} (chi2 {chi2:.1f}/{dof})"
+        )
+    return row
+
+
 def convergence_claim(path: Path = CONVERGENCE) -> Claim:
     """The claim ``sim-gas-convergence`` from the convergence file at ``path``.
 
     Per scene: agrees if the extrapolated exponent is within 2 errors of the
-    theory, disagrees beyond 3 (any scene), qualified otherwise; capped by the
-    file's provenance.
+    theory, disagrees beyond 3 (any scene), qualified otherwise, and at most
+    qualified when the scan's two independent ensembles disagree (their errors are
+    then not confirmed); capped by the file's provenance.
 
     Examples
     --------
@@ -338,20 +406,12 @@ def convergence_claim(path: Path = CONVERGENCE) -> Claim:
     scenes, provenance = loaded
     rows, verdicts = [], []
     for s in scenes:
-        v = convergence_status(s.extrapolated, s.err, s.sigma_theory)
+        parts = [convergence_status(s.extrapolated, s.err, s.sigma_theory)]
+        if s.ensemble_p is not None or s.gas_minus_thermal is not None:  # an ensemble file
+            parts.append(ensembles_status(s.ensemble_p))
+        v = combine(parts)
         verdicts.append(v._replace(reason=f"{s.name}: {v.reason}" if v.reason else ""))
-        pts = sorted(s.points, key=lambda p: p.V_over_v0)
-        span = (
-            f"local sigma {pts[0].sigma_local:.4f} at V/v0 = {pts[0].V_over_v0:.3g} to "
-            f"{pts[-1].sigma_local:.4f} at {pts[-1].V_over_v0:.3g}; "
-            if pts
-            else ""
-        )
-        err = "unknown" if s.err is None else f"{s.err:.4f}"
-        rows.append(
-            f"{s.name} (d = {s.d}, lam = {s.lam:g}, r = {s.r:g}): {span}extrapolated "
-            f"{s.extrapolated:.4f} +- {err} vs {s.sigma_theory:.4f}"
-        )
+        rows.append(_scan_row(s))
     verdict = combine(verdicts)
     reasons = [v.reason for v in verdicts if v.reason]
     c = Claim(
@@ -363,8 +423,8 @@ def convergence_claim(path: Path = CONVERGENCE) -> Claim:
         verdict,
         "statistical: "
         + "; ".join(sorted({s.method for s in scenes}))
-        + " (figure and numbers: docs/validation.md; method, and a second independent run "
-        "that differs by up to 1.8 combined errors: docs/convergence.md)",
+        + " (method, figure and the gas against the thermal-target cascade: "
+        "docs/convergence.md)",
         ("; ".join(reasons) + ".") if reasons else "Every extrapolation is within 2 errors.",
     )
     return capped(c, provenance_status(stale_reasons(provenance)))

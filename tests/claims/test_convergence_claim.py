@@ -93,3 +93,21 @@ def test_computed_names_each_scene(tmp_path):
     c = convergence_claim(_write(tmp_path, (0.0, 0.0, 0.0)))
     for name in THEORY:
         assert name in c.computed
+
+
+@pytest.mark.parametrize(("p_value", "expected"), [(0.3, "agrees"), (0.004, "qualified")])
+def test_ensembles_that_disagree_leave_the_claim_qualified(tmp_path, p_value, expected):
+    # issue 28: two independent ensembles must agree before a comparison with their errors
+    # can agree; every extrapolation is within 2 err here
+    path = _write(tmp_path, (0.5, -1.0, 1.0))
+    data = json.loads(path.read_text())
+    for entry in data["scenes"].values():
+        entry["ensembles"] = {"p_value": 0.5, "max_abs_z": 1.0}
+        entry["thermal"] = {"gas_minus_thermal": 0.001, "err": 0.002, "chi2": 3.0, "dof": 4}
+    data["scenes"]["driven-2d-hard-spheres"]["ensembles"]["p_value"] = p_value
+    path.write_text(json.dumps(data))
+    c = convergence_claim(path)
+    assert c.status == expected, c.explanation
+    assert "two ensembles: p = " in c.computed and "thermal-target cascade +0.0010" in c.computed
+    if expected == "qualified":
+        assert "driven-2d-hard-spheres: the two ensembles differ" in c.explanation

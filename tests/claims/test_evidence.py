@@ -51,13 +51,18 @@ def _write(tmp_path, scenes, provenance=True):
     return path
 
 
+def _agreement(path, convergence=None):
+    """The claim from a synthetic validation file, with no ensemble file unless given."""
+    return sigma_agreement_claim(path, convergence or path.parent / "no-convergence.json")
+
+
 def test_all_intervals_cover_with_current_provenance_agrees(tmp_path):
-    c = sigma_agreement_claim(_write(tmp_path, {}))
+    c = _agreement(_write(tmp_path, {}))
     assert c.status == "agrees", c.explanation
 
 
 def test_without_provenance_at_most_qualified(tmp_path):
-    c = sigma_agreement_claim(_write(tmp_path, {}, provenance=False))
+    c = _agreement(_write(tmp_path, {}, provenance=False))
     assert c.status == "qualified"
     assert "no provenance recorded" in c.explanation
     assert "provenance_status" in c.verdict.rules
@@ -68,7 +73,7 @@ def test_stale_code_hash_caps(tmp_path):
     data = json.loads(path.read_text())
     data["_provenance"]["code_hash"] = "0" * 64
     path.write_text(json.dumps(data))
-    c = sigma_agreement_claim(path)
+    c = _agreement(path)
     assert c.status == "qualified" and "code changed" in c.explanation
 
 
@@ -76,7 +81,7 @@ def test_interval_missing_beyond_the_systematic_disagrees(tmp_path):
     th = DRIVEN["driven-2d-hard-spheres"]
     # 1% low with a statistical half-width 0.003 and a systematic 0.01: misses by 0.028
     path = _write(tmp_path, {"driven-2d-hard-spheres": _driven(th, offset=-0.0415)})
-    c = sigma_agreement_claim(path)
+    c = _agreement(path)
     assert c.status == "disagrees"
     assert "beyond the window systematic" in c.explanation
 
@@ -84,7 +89,7 @@ def test_interval_missing_beyond_the_systematic_disagrees(tmp_path):
 def test_only_the_systematic_covers_is_stated(tmp_path):
     th = DRIVEN["driven-1d-hard-spheres"]
     path = _write(tmp_path, {"driven-1d-hard-spheres": _driven(th, -0.07, 0.0025, 0.45)})
-    c = sigma_agreement_claim(path)
+    c = _agreement(path)
     assert c.status == "qualified"
     assert "driven-1d-hard-spheres" in c.explanation
     assert "only the window systematic covers it" in c.explanation
@@ -93,7 +98,7 @@ def test_only_the_systematic_covers_is_stated(tmp_path):
 def test_unknown_systematic_is_not_zero(tmp_path):
     th = DRIVEN["driven-2d-maxwell"]
     path = _write(tmp_path, {"driven-2d-maxwell": _driven(th, systematic=None)})
-    c = sigma_agreement_claim(path)
+    c = _agreement(path)
     assert c.status == "qualified" and "unknown" in c.explanation
 
 
@@ -102,9 +107,9 @@ def test_missing_scene_and_missing_file(tmp_path):
     data = json.loads(path.read_text())
     del data["driven-3d-hard-spheres"]
     path.write_text(json.dumps(data))
-    c = sigma_agreement_claim(path)
+    c = _agreement(path)
     assert c.status == "qualified" and "driven-3d-hard-spheres" in c.explanation
-    missing = sigma_agreement_claim(tmp_path / "absent.json")
+    missing = _agreement(tmp_path / "absent.json")
     assert missing.status == "unverifiable"
 
 
@@ -196,3 +201,30 @@ def test_shipped_evidence_is_judged_by_its_provenance(ledger):
     if stale_reasons(ev.provenance, None):
         for c in sim:
             assert c.status != "agrees" and "Status capped" in c.explanation, c.id
+
+
+def _ensembles(tmp_path, deviation_in_err):
+    """A convergence file whose 2D hard-sphere scan ends deviation_in_err errors from theory."""
+    th = DRIVEN["driven-2d-hard-spheres"]
+    entry = {
+        "d": 2,
+        "lam": 1.0,
+        "r": 0.0,
+        "sigma_theory": th,
+        "points": [{"V_over_v0": 2500.0, "sigma_local": th + deviation_in_err * 0.01, "sem": 0.01}],
+        "extrapolated": {"sigma": th, "err": 0.02},
+        "method": "synthetic",
+        "ensembles": {"p_value": 0.4, "max_abs_z": 1.1},
+    }
+    data = {"_provenance": current_provenance([]), "scenes": {"convergence-2d-hs": entry}}
+    path = tmp_path / "convergence.json"
+    path.write_text(json.dumps(data), encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(("dev", "expected"), [(1.5, "agrees"), (-3.5, "disagrees")])
+def test_the_ensembles_state_their_level_of_agreement(tmp_path, dev, expected):
+    c = _agreement(_write(tmp_path, {}), _ensembles(tmp_path, dev))
+    assert c.status == expected, c.explanation
+    assert "convergence-2d-hs: at V/v0 = 2500 the ensemble gives" in c.computed
+    assert f"{dev:+.1f} err" in c.computed
