@@ -184,6 +184,8 @@ class ConvergenceScene:
     gas_minus_thermal: float | None = None  # weighted mean over rates, with its error
     gas_minus_thermal_err: float | None = None
     thermal_chi2_dof: tuple[float, int] | None = None
+    fit_chi2_dof: tuple[float, int] | None = None  # the derived form's goodness of fit
+    long_range: tuple[tuple[float, float, float], ...] = ()  # thermal: (V/v0, sigma, sem)
 
 
 def _optional(raw: dict) -> dict:
@@ -191,6 +193,12 @@ def _optional(raw: dict) -> dict:
     out: dict = {}
     if ens := raw.get("ensembles"):
         out.update(ensemble_p=float(ens["p_value"]), ensemble_max_z=float(ens["max_abs_z"]))
+    if ft := raw.get("fit_theory"):
+        out["fit_chi2_dof"] = (float(ft["chi2"]), int(ft["dof"]))
+    if rows := raw.get("long_range_thermal"):
+        out["long_range"] = tuple(
+            (float(r["V_over_v0"]), float(r["sigma_local"]), float(r["sem"])) for r in rows
+        )
     if th := raw.get("thermal"):
         out.update(
             gas_minus_thermal=float(th["gas_minus_thermal"]),

@@ -26,7 +26,9 @@ __all__ = [
     "coverage_status",
     "derivation_status",
     "ensembles_status",
+    "estimator_status",
     "evidence_status",
+    "fit_form_status",
     "holds_status",
     "independent_check_status",
     "interval_status",
@@ -139,6 +141,51 @@ def ensembles_status(p_value: float | None, alpha: float = 0.01) -> tuple[Status
         return Q, "no second ensemble: the errors are not confirmed"
     if p_value < alpha:
         return Q, f"the two ensembles differ (chi-square p = {p_value:.2g}): errors not confirmed"
+    return A, ""
+
+
+@rule(A, Q)
+def fit_form_status(chi2: float | None, dof: int | None, alpha: float = 0.01) -> tuple[Status, str]:
+    """A fitted form against its own chi-square: kept, or rejected (then no extrapolation).
+
+    Examples
+    --------
+    >>> fit_form_status(6.4, 3).status, fit_form_status(21.3, 4).status
+    (<Status.AGREES: 'agrees'>, <Status.QUALIFIED: 'qualified'>)
+    """
+    from scipy.stats import chi2 as chi2_dist
+
+    if _unknown(chi2) or not dof or dof < 1:
+        return A, ""
+    p = float(chi2_dist.sf(chi2, dof))
+    if p < alpha:
+        return Q, (
+            f"the derived form is rejected by its chi2 ({chi2:.1f}/{dof}, p = {p:.1g}): the "
+            "extrapolation is not a measurement"
+        )
+    return A, ""
+
+
+@rule(A, Q)
+def estimator_status(deviation: float | None, err: float | None, at: float) -> tuple[Status, str]:
+    """The estimator on the linear theory (whose limit is Eq. (main)): within 3 errors or not.
+
+    ``deviation`` is the thermal cascade's local exponent minus Eq. (main) at the
+    largest range ``at`` (where the derived corrections are below 1e-3); failing it,
+    the same estimator applied to the gas does not measure sigma.
+
+    Examples
+    --------
+    >>> estimator_status(-0.0024, 0.006, 1e5).status, estimator_status(-0.021, 0.0009, 1e5).status
+    (<Status.AGREES: 'agrees'>, <Status.QUALIFIED: 'qualified'>)
+    """
+    if _unknown(deviation) or _unknown(err):
+        return A, ""
+    if abs(deviation) > 3 * err:
+        return Q, (
+            f"the estimator misses Eq. (main) on the linear theory itself at V/v0 = {at:.0e} "
+            f"({deviation:+.4f}, {deviation / err:+.1f} err): not a measurement of sigma"
+        )
     return A, ""
 
 

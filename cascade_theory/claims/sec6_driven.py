@@ -32,7 +32,9 @@ from .rules import (
     convergence_status,
     coverage_status,
     ensembles_status,
+    estimator_status,
     evidence_status,
+    fit_form_status,
     interval_status,
     printed_value_status,
     provenance_status,
@@ -113,12 +115,8 @@ def _ensemble_levels(convergence: Path) -> tuple[list[str], list[Verdict], Verdi
     for s in scenes:
         last = max(s.points, key=lambda p: p.V_over_v0)
         dev = last.sigma_local - s.sigma_theory
-        v = combine(
-            [
-                convergence_status(last.sigma_local, last.sem, s.sigma_theory),
-                ensembles_status(s.ensemble_p),
-            ]
-        )
+        v = combine(_scan_verdicts(s, last.sigma_local, last.sem))
+        v = v._replace(reason=v.reason.replace("the extrapolation misses", "it misses"))
         verdicts.append(v._replace(reason=f"{s.name} at V/v0 = {last.V_over_v0:.0f}: {v.reason}"))
         rows.append(
             f"{s.name}: at V/v0 = {last.V_over_v0:.0f} the ensemble gives {last.sigma_local:.4f} "
@@ -382,6 +380,30 @@ def _scan_row(s) -> str:
     return row
 
 
+def _estimator_check(s) -> Verdict:
+    """The estimator on the linear theory at the scan's largest long range (issue 28)."""
+    if not s.long_range:
+        return estimator_status(None, None, 0.0)
+    x, value, sem = max(s.long_range)
+    return estimator_status(value - s.sigma_theory, sem, x)
+
+
+def _scan_verdicts(s, value: float, err: float | None) -> list[Verdict]:
+    """A scan's value against Eq. (main), with the ensembles', form's and estimator's checks.
+
+    The checks apply where the file has them; a rejected form or estimator leaves the
+    scan qualified (no measurement, so no disagreement either).
+    """
+    if s.ensemble_p is None and s.gas_minus_thermal is None:  # a file of single runs
+        return [convergence_status(value, err, s.sigma_theory)]
+    checks = [ensembles_status(s.ensemble_p), _estimator_check(s)]
+    if value == s.extrapolated and s.fit_chi2_dof is not None:
+        checks.append(fit_form_status(*s.fit_chi2_dof))
+    if any(c.status != "agrees" for c in checks[1:]):  # no measurement: no disagreement either
+        return checks
+    return [convergence_status(value, err, s.sigma_theory), *checks]
+
+
 def convergence_claim(path: Path = CONVERGENCE) -> Claim:
     """The claim ``sim-gas-convergence`` from the convergence file at ``path``.
 
@@ -406,10 +428,7 @@ def convergence_claim(path: Path = CONVERGENCE) -> Claim:
     scenes, provenance = loaded
     rows, verdicts = [], []
     for s in scenes:
-        parts = [convergence_status(s.extrapolated, s.err, s.sigma_theory)]
-        if s.ensemble_p is not None or s.gas_minus_thermal is not None:  # an ensemble file
-            parts.append(ensembles_status(s.ensemble_p))
-        v = combine(parts)
+        v = combine(_scan_verdicts(s, s.extrapolated, s.err))
         verdicts.append(v._replace(reason=f"{s.name}: {v.reason}" if v.reason else ""))
         rows.append(_scan_row(s))
     verdict = combine(verdicts)

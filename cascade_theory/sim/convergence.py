@@ -95,7 +95,7 @@ SCANS: dict = {
         "particles": 5000,
         "replicas": 8,
         "awards": 3000,  # 3x: the central window is sparse in hard spheres
-        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 1.5e-6],
+        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 1.5e-6, 8e-7],
     },
     "convergence-3d-hard-spheres": {
         "d": 3,
@@ -103,7 +103,7 @@ SCANS: dict = {
         "particles": 5000,
         "replicas": 8,
         "awards": 3000,  # 3x: the central window is sparse in hard spheres
-        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 2.5e-6],
+        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 2.5e-6, 1e-6],
     },
     "convergence-1d-hard-spheres": {
         "d": 1,
@@ -666,6 +666,49 @@ def ensemble_agreement(ensembles: dict, period: float | None) -> dict:
     }
 
 
+def _extrapolation(x, y, e, exponents: dict | None, log: dict):
+    """The derived-form fit (with ``exponents``), the extrapolation it gives and its text."""
+    if exponents is None:
+        how = (
+            "extrapolation: weighted fit sigma_inf + a/ln x, error scaled by sqrt(chi2/dof) "
+            "when above 1 (fit_power: sigma_inf + a x^-w with w free, for comparison)"
+        )
+        return None, {"sigma": log["sigma"], "err": log["err"]}, how
+    fit = fit_fixed_power(x, y, e, exponents["leading"])
+    how = (
+        f"extrapolation: weighted fit sigma_inf + a x^-w with w = {exponents['leading']:.4f} "
+        "derived (driven.corrections.window_exponents: the smallest of the core 1/2, the "
+        "nonlinear (sigma - d)/4 and the injection end (s - Re kappa_1)/4), error scaled "
+        "by sqrt(chi2/dof) when above 1; beside it, the gas against the thermal-target "
+        "cascade at the same v0, V and window (thermal), and for comparison the fits "
+        "sigma_inf + a/ln x (fit_log) and sigma_inf + a x^-w, w free (fit_power)"
+    )
+    return fit, {"sigma": fit["sigma"], "err": fit["err"]}, how
+
+
+def _method(spec: dict, ensembles: int, how: str) -> str:
+    """The ``method`` text of a scan entry."""
+    if spec.get("period"):
+        local = (
+            "binned MLE of v^-k exp(a cos(2 pi ln v/ln 2) + b sin(2 pi ln v/ln 2)) "
+            "(the modulation fitted, not a systematic) over [4 v0, V/4]"
+        )
+    else:
+        local = "binned MLE of v^-k over the central half of ln(V/v0), [v0 x^(1/4), v0 x^(3/4)]"
+    runs = (
+        f"{ensembles} independent ensembles of {spec.get('replicas', 1)} replicas per rate"
+        if ensembles
+        else "one run per rate"
+    )
+    return (
+        f"driven gas, r = 0, lottery injection, N = {spec['particles']}, {runs} "
+        f"{spec['rates']} ({spec.get('awards', 4000)} awards measured each); local exponent: "
+        f"{local}, x = V/v0, per replica one fit to its pooled histogram of 400 snapshots "
+        "(the mean of 20 time blocks' fits kept as a cross-check); error: the replicas' "
+        f"scatter; {how}"
+    )
+
+
 def scan_entry(
     name: str,
     spec: dict,
@@ -705,34 +748,8 @@ def scan_entry(
     period = spec.get("period")
     x, y, e = _series(points, period)
     power, log = fit_power_correction(x, y, e), fit_log_correction(x, y, e)
-    if period:
-        local = (
-            "binned MLE of v^-k exp(a cos(2 pi ln v/ln 2) + b sin(2 pi ln v/ln 2)) "
-            "(the modulation fitted, not a systematic) over [4 v0, V/4]"
-        )
-    else:
-        local = "binned MLE of v^-k over the central half of ln(V/v0), [v0 x^(1/4), v0 x^(3/4)]"
     thermal = thermal_comparison(points, period, theory)
-    replicas = max(pt.replicas for pt in points)
-    theory_fit = None
-    if exponents is not None:
-        theory_fit = fit_fixed_power(x, y, e, exponents["leading"])
-        extrapolated = {"sigma": theory_fit["sigma"], "err": theory_fit["err"]}
-        how = (
-            f"extrapolation: weighted fit sigma_inf + a x^-w with w = {exponents['leading']:.4f} "
-            "derived (driven.corrections.window_exponents: the smallest of the core 1/2, the "
-            "nonlinear (sigma - d)/4 and the injection end (s - Re kappa_1)/4), error scaled "
-            "by sqrt(chi2/dof) when above 1; beside it, the gas against the thermal-target "
-            "cascade at the same v0, V and window (thermal), and for comparison the fits "
-            "sigma_inf + a/ln x (fit_log) and sigma_inf + a x^-w, w free (fit_power)"
-        )
-    else:
-        extrapolated = {"sigma": log["sigma"], "err": log["err"]}
-        how = (
-            "extrapolation: weighted fit sigma_inf + a/ln x, error scaled by sqrt(chi2/dof) "
-            "when above 1 (fit_power: sigma_inf + a x^-w with w free, for comparison)"
-        )
-    ens = f"{len(ensembles)} ensembles of " if ensembles else ""
+    theory_fit, extrapolated, how = _extrapolation(x, y, e, exponents, log)
     entry = {
         "d": int(spec["d"]),
         "lam": float(spec["lam"]),
@@ -743,13 +760,7 @@ def scan_entry(
             for xi, yi, ei in zip(x, y, e, strict=True)
         ],
         "extrapolated": extrapolated,
-        "method": (
-            f"driven gas, r = 0, lottery injection, N = {spec['particles']}, {ens}"
-            f"{replicas} replica(s) per rate {spec['rates']} ({spec.get('awards', 4000)} "
-            f"awards measured each); local exponent: {local}, x = V/v0, per replica the "
-            "mean over 20 time blocks of 400 snapshots; error: the replicas' scatter (the "
-            f"blocks' error kept as sem_blocks); {how}"
-        ),
+        "method": _method(spec, len(ensembles or {}), how),
         "fit_power": power,
         "fit_log": log,
         "fit_engine_log": _engine_fit(points),
@@ -806,6 +817,13 @@ def _engine_fit(points: list[Point]) -> dict | None:
     )
 
 
+def _chi2_p(fit: dict) -> float:
+    """The chi-square p-value of a fit (1 without degrees of freedom)."""
+    from scipy.stats import chi2
+
+    return float(chi2.sf(fit["chi2"], fit["dof"])) if fit["dof"] > 0 else 1.0
+
+
 def plot_convergence(data: dict, path) -> object:
     """Figure: the gas and the thermal-target cascade against V/v0, and their difference.
 
@@ -828,7 +846,8 @@ def plot_convergence(data: dict, path) -> object:
         fit = entry.get("fit_theory") or entry["fit_log"]
         grid = np.logspace(math.log10(x.min()), 5, 100)
         shape = grid ** -fit["w"] if "fit_theory" in entry else 1 / np.log(grid)
-        ax.plot(grid, fit["sigma"] + fit["a"] * shape - th0, color=colour, lw=1)
+        if _chi2_p(fit) >= 0.01:  # a form its own chi2 rejects is not drawn
+            ax.plot(grid, fit["sigma"] + fit["a"] * shape - th0, color=colour, lw=1)
         thermal = entry.get("thermal")
         if thermal:
             tx = np.array([r["V_over_v0"] for r in thermal["rates"]])
@@ -847,8 +866,13 @@ def plot_convergence(data: dict, path) -> object:
         a.axhline(0, color="k", lw=0.8)
         a.set_xscale("log")
         a.set_xlabel("V / v0")
+    ax.set_ylim(-0.16, 0.13)
     ax.set_ylabel("local exponent - sigma (Eq. (main))")
-    ax.set_title("filled: gas; open: thermal cascade, same v0, V; x: Maxwellian bulk", fontsize=9)
+    ax.set_title(
+        "filled: gas; open: thermal cascade, same v0, V; x: Maxwellian bulk; lines: the "
+        "derived form\n(drawn where its chi2 keeps it; points beyond the axes are in the tables)",
+        fontsize=8,
+    )
     ax.legend(fontsize=7)
     bx.set_ylabel("gas - thermal-target cascade")
     bx.set_title("what the nonlinear gas adds to the linear theory", fontsize=9)
@@ -1074,7 +1098,7 @@ def main(argv=None) -> int:
         "_generation": {
             "replica_runs": len(records),
             "cpu_seconds_in_runs": cpu,
-            "wall_seconds_this_call": time.perf_counter() - start,
+            "wall_seconds_this_call": time.perf_counter() - start,  # runs from --cache: none
             "workers": args.workers,
         },
         "scenes": scenes,

@@ -111,3 +111,38 @@ def test_ensembles_that_disagree_leave_the_claim_qualified(tmp_path, p_value, ex
     assert "two ensembles: p = " in c.computed and "thermal-target cascade +0.0010" in c.computed
     if expected == "qualified":
         assert "driven-2d-hard-spheres: the two ensembles differ" in c.explanation
+
+
+def _ensemble_file(tmp_path, deviation_in_err, fit_chi2=3.0, long_range_dev=0.0):
+    path = _write(tmp_path, (deviation_in_err, 0.0, 0.0))
+    data = json.loads(path.read_text())
+    for entry in data["scenes"].values():
+        entry["ensembles"] = {"p_value": 0.5, "max_abs_z": 1.0}
+        entry["thermal"] = {"gas_minus_thermal": 0.0, "err": 0.002, "chi2": 3.0, "dof": 4}
+        entry["fit_theory"] = {"chi2": 3.0, "dof": 4}
+        th = entry["sigma_theory"]
+        entry["long_range_thermal"] = [{"V_over_v0": 1e5, "sigma_local": th, "sem": 0.002}]
+    scan = data["scenes"]["driven-2d-hard-spheres"]
+    scan["fit_theory"]["chi2"] = fit_chi2
+    scan["long_range_thermal"][0]["sigma_local"] += long_range_dev
+    path.write_text(json.dumps(data))
+    return path
+
+
+@pytest.mark.parametrize(
+    ("dev", "fit_chi2", "long_dev", "expected", "says"),
+    [
+        (5.0, 3.0, 0.0, "disagrees", "misses the theory by 5.0 errors"),
+        (5.0, 25.0, 0.0, "qualified", "the derived form is rejected by its chi2 (25.0/4"),
+        (5.0, 3.0, 0.02, "qualified", "the estimator misses Eq. (main) on the linear theory"),
+        (1.0, 3.0, 0.004, "agrees", ""),  # 2 errors of the estimator check: kept
+    ],
+)
+def test_a_rejected_form_or_estimator_is_no_measurement(
+    tmp_path, dev, fit_chi2, long_dev, expected, says
+):
+    # issue 28: an extrapolation with a rejected form, or an estimator that misses Eq. (main)
+    # on the linear theory, neither agrees nor disagrees: the scan is qualified
+    c = convergence_claim(_ensemble_file(tmp_path, dev, fit_chi2, long_dev))
+    assert c.status == expected, c.explanation
+    assert says in c.explanation

@@ -19,6 +19,7 @@ from cascade_theory.sim.convergence import (
     local_exponent,
     modulated_fit,
     modulation,
+    pooled_exponent,
 )
 
 X = np.array([50.0, 150, 400, 1200, 3000, 8000])
@@ -133,3 +134,27 @@ def test_modulated_fit_recovers_exponent_and_amplitude():
     assert abs(m["sigma_plain"] - 3.0) > 4 * m["sigma_plain_sem"]  # the plain fit is biased
     k, a, b = modulated_fit(counts.sum(axis=0), edges, math.log(2))
     assert abs(k - 3.0) < 0.01 and abs(math.hypot(a, b) - 0.6) < 0.02
+
+
+def test_block_means_are_biased_where_counts_are_sparse_and_the_pooled_fit_is_not():
+    """Issue 28: a falling power law with about 150 counts per block in the window.
+
+    Each block's maximum-likelihood exponent is biased upwards by about k/n (the
+    Pareto estimator's n/(n - 1)), and the mean of 20 blocks keeps that bias; one fit to
+    the pooled counts has 20 times the counts and a bias 20 times smaller.  Over 80
+    synthetic runs the block mean misses the true sigma by more than 4 of its standard
+    errors, the pooled fit by less than 3.
+    """
+    rng = np.random.default_rng(21)
+    edges = np.logspace(0, 2, 21)
+    sigma = 4.1492  # 2D hard spheres: speed density v^-(sigma - 1)
+    prob = power_law_probabilities(edges, sigma - 1)
+    block_means, pooled = [], []
+    for _ in range(80):
+        counts = multinomial_blocks(rng, prob, 20, 150)
+        block_means.append(local_exponent(counts, edges, 2, (1.0, 100.0))[0])
+        pooled.append(pooled_exponent(counts.sum(axis=0), edges, 2, (1.0, 100.0)))
+    for values, biased in ((block_means, True), (pooled, False)):
+        bias = np.mean(values) - sigma
+        se = np.std(values, ddof=1) / math.sqrt(len(values))
+        assert (bias > 4 * se) if biased else (abs(bias) < 3 * se), (bias, se)
