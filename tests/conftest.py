@@ -150,6 +150,8 @@ def ledger():
 # Doctests (the package's, docs/tutorial.md) that took over about 3 s in a fast-tier run:
 # the full suite runs them, the fast tier leaves them out (a docstring has no marker).
 SLOW_DOCTESTS = {
+    "cascade_theory.driven.corrections.correction_roots",
+    "cascade_theory.driven.corrections.window_exponents",
     "cascade_theory.cost.bench.bench_sim",
     "cascade_theory.cost.bench.bench_sweep",
     "cascade_theory.cooling.cutoff_d.log_slope",

@@ -15,7 +15,7 @@ import mpmath
 
 from ..driven.exponent import sigma
 from ..sim.provenance import stale_reasons
-from .base import Claim, Verdict, claim
+from .base import Claim, Status, Verdict, claim
 from .derivations import register_derivations
 from .evidence import (
     CONVERGENCE,
@@ -116,7 +116,14 @@ def _ensemble_levels(convergence: Path) -> tuple[list[str], list[Verdict], Verdi
         last = max(s.points, key=lambda p: p.V_over_v0)
         dev = last.sigma_local - s.sigma_theory
         v = combine(_scan_verdicts(s, last.sigma_local, last.sem))
-        v = v._replace(reason=v.reason.replace("the extrapolation misses", "it misses"))
+        v = v._replace(reason=v.reason.replace("the extrapolation", "it"))
+        limit = combine(_scan_verdicts(s, s.extrapolated, s.err))
+        if v.status == "disagrees" and limit.status == "agrees":  # a finite-range offset
+            v = Verdict(
+                Status.QUALIFIED,
+                v.reason + ", a finite-range offset: the derived extrapolation agrees",
+                (*v.rules, *limit.rules),
+            )
         verdicts.append(v._replace(reason=f"{s.name} at V/v0 = {last.V_over_v0:.0f}: {v.reason}"))
         rows.append(
             f"{s.name}: at V/v0 = {last.V_over_v0:.0f} the ensemble gives {last.sigma_local:.4f} "

@@ -598,15 +598,17 @@ def _convergence_lines(conv: dict | None) -> list[str]:
         "## The driven gas's approach to Eq. (main)",
         "",
         "Local exponent against `x = V/v0` along gamma scans, extrapolated to `x -> oo` by "
-        "`sigma_inf + a / ln x` (method, both fits and the 1D log-periodic modulation: "
-        "[convergence.md](convergence.md); data: `cascade_theory/data/convergence.json`, "
+        "the derived form `sigma_inf + a x^-w` (or, in a file without it, `sigma_inf + "
+        "a / ln x`); the ensembles, the thermal-target cascade and the checks that decide "
+        "whether an extrapolation is a measurement: [convergence.md](convergence.md); data: "
+        "`cascade_theory/data/convergence.json`, "
         f"made {conv.get('_provenance', {}).get('created', 'at an unknown date')}).",
         "",
         "| scan | V/v0 | extrapolated | Eq. (main) | (extrapolated - theory)/err | chi2/dof |",
         "|---|---|---|---|---|---|",
     ]
     for name, sc in sorted(conv.get("scenes", {}).items()):
-        ex, fit = sc["extrapolated"], sc.get("fit_log", {})
+        ex, fit = sc["extrapolated"], sc.get("fit_theory", sc.get("fit_log", {}))
         xs = [pt["V_over_v0"] for pt in sc["points"]]
         pull = (ex["sigma"] - sc["sigma_theory"]) / ex["err"]
         lines.append(
@@ -661,7 +663,7 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
     figures.mkdir(parents=True, exist_ok=True)
     data = measure(quick, progress)
     conv = Path(__file__).resolve().parent.parent / "data" / "convergence.json"
-    if conv.is_file():  # measured apart (sim.convergence: 20 CPU-minutes), reported here
+    if conv.is_file():  # measured apart (sim.convergence: 60 CPU-minutes), reported here
         data["convergence"] = json.loads(conv.read_text(encoding="utf-8"))
     _figures(data, figures)
     stem = "validation-quick" if quick else "validation"

@@ -203,7 +203,7 @@ def test_shipped_evidence_is_judged_by_its_provenance(ledger):
             assert c.status != "agrees" and "Status capped" in c.explanation, c.id
 
 
-def _ensembles(tmp_path, deviation_in_err):
+def _ensembles(tmp_path, deviation_in_err, extrapolated_off=0.0):
     """A convergence file whose 2D hard-sphere scan ends deviation_in_err errors from theory."""
     th = DRIVEN["driven-2d-hard-spheres"]
     entry = {
@@ -212,7 +212,7 @@ def _ensembles(tmp_path, deviation_in_err):
         "r": 0.0,
         "sigma_theory": th,
         "points": [{"V_over_v0": 2500.0, "sigma_local": th + deviation_in_err * 0.01, "sem": 0.01}],
-        "extrapolated": {"sigma": th, "err": 0.02},
+        "extrapolated": {"sigma": th + extrapolated_off, "err": 0.02},
         "method": "synthetic",
         "ensembles": {"p_value": 0.4, "max_abs_z": 1.1},
     }
@@ -224,7 +224,16 @@ def _ensembles(tmp_path, deviation_in_err):
 
 @pytest.mark.parametrize(("dev", "expected"), [(1.5, "agrees"), (-3.5, "disagrees")])
 def test_the_ensembles_state_their_level_of_agreement(tmp_path, dev, expected):
-    c = _agreement(_write(tmp_path, {}), _ensembles(tmp_path, dev))
+    # the extrapolation 4 of its errors low: a disagreement at the largest range stands
+    c = _agreement(_write(tmp_path, {}), _ensembles(tmp_path, dev, extrapolated_off=-0.08))
     assert c.status == expected, c.explanation
     assert "convergence-2d-hs: at V/v0 = 2500 the ensemble gives" in c.computed
     assert f"{dev:+.1f} err" in c.computed
+
+
+def test_a_finite_range_offset_whose_extrapolation_agrees_is_qualified(tmp_path):
+    # 5 errors off at the largest range, but the scan's derived extrapolation agrees (and
+    # the file carries no check that fails): an offset of finite range, not a disagreement
+    c = _agreement(_write(tmp_path, {}), _ensembles(tmp_path, 5.0))
+    assert c.status == "qualified", c.explanation
+    assert "a finite-range offset: the derived extrapolation agrees" in c.explanation

@@ -60,6 +60,7 @@ def test_nearest_complex_root_of_2d_hard_spheres_is_a_root_and_nearest():
     assert zero_count(2, 1, 0, (k1.real + 0.2, s - 0.2, 0.25, 30)) == 0
 
 
+@pytest.mark.slow
 def test_window_exponents_follow_sigma():
     # 2D Maxwell molecules: (sigma - d)/4 with sigma of Eq. (main) is the smallest of the three
     w = window_exponents(2, 0, 0)

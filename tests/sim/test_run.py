@@ -343,13 +343,21 @@ def test_validation_report_carries_the_convergence_scans():
                 "extrapolated": {"sigma": 3.2, "err": 0.1},
                 "fit_log": {"chi2": 1.0, "dof": 2},
                 "points": [{"V_over_v0": 50.0}, {"V_over_v0": 900.0}],
-            }
+            },
+            "scan-y": {  # issue 28: the derived form's fit is the one shown
+                "sigma_theory": 3.0,
+                "extrapolated": {"sigma": 2.9, "err": 0.05},
+                "fit_log": {"chi2": 9.0, "dof": 2},
+                "fit_theory": {"chi2": 2.5, "dof": 3},
+                "points": [{"V_over_v0": 60.0}, {"V_over_v0": 3000.0}],
+            },
         },
     }
     text = render_markdown(
         {"quick": True, "sections": {s: [] for s in _SECTIONS}, "convergence": conv}
     )
     assert "| scan-x | 50 to 900 | 3.2000 +- 0.1000 | 3.0000 | +2.0 | 1.0/2 |" in text
+    assert "| scan-y | 60 to 3000 | 2.9000 +- 0.0500 | 3.0000 | -2.0 | 2.5/3 |" in text
     assert "figures/convergence.png" in text
     assert "## The driven gas" not in render_markdown(
         {"quick": True, "sections": {s: [] for s in _SECTIONS}}
