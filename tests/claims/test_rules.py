@@ -86,6 +86,25 @@ CASES = {
         ((True, False, True), D),
         ((False, True, True), D),
     ],
+    "ensembles_status": [  # issue 28: the chi-square p of two ensembles' differences
+        ((0.37,), A),
+        ((0.0101,), A),  # just above alpha = 0.01
+        ((0.0099,), Q),
+        ((None,), Q),  # one ensemble only: the errors are not confirmed
+    ],
+    "fit_form_status": [  # chi-square survival (scipy.stats.chi2.sf) against alpha = 0.01
+        ((6.4, 3), A),  # p = 0.094
+        ((13.2, 4), A),  # p = 0.01034: just kept
+        ((13.3, 4), Q),  # p = 0.00990: just rejected
+        ((21.3, 4), Q),  # p = 2.8e-4 (2D hard spheres, first ensembles)
+        ((None, None), A),  # no fit: nothing to reject
+    ],
+    "estimator_status": [  # the linear theory's local exponent minus Eq. (main) at 1e5
+        ((-0.0024, 0.006, 1e5), A),  # 0.4 err
+        ((0.0179, 0.006, 1e5), A),  # 2.98 err
+        ((0.0181, 0.006, 1e5), Q),  # 3.02 err
+        ((-0.021, 0.0009, 1e5), Q),  # 1D hard spheres: 23 err
+    ],
     "convergence_status": [
         ((4.1500, 0.001, 4.1492), A),  # 0.8 err
         ((4.15119, 0.001, 4.1492), A),  # 1.99 err: just inside "agrees"
