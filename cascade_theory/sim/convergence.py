@@ -79,7 +79,7 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 # rates, particles per replica, replicas per ensemble, and the lottery awards of one
 # replica's measured half (the duration per rate follows: awards / (rate N / 2)).  Four
 # replicas of N = 5000 cost what one run of N = 20000 did, over the same duration; each
-# ensemble has eight.
+# ensemble has eight (2D hard spheres: four of N = 20000).
 SCANS: dict = {
     "convergence-2d-maxwell": {
         "d": 2,
@@ -92,10 +92,12 @@ SCANS: dict = {
     "convergence-2d-hard-spheres": {
         "d": 2,
         "lam": 1.0,
-        "particles": 5000,
-        "replicas": 8,
-        "awards": 3000,  # 3x: the central window is sparse in hard spheres
-        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 1.5e-6, 8e-7],
+        # N = 5000 gave a tail 0.1 below the thermal cascade's from V/v0 ~ 900 on, which
+        # N = 20000 at the same gamma did not (docs/convergence.md): a finite-N effect
+        "particles": 20000,
+        "replicas": 4,
+        "awards": 12000,  # 3x: the central window is sparse in hard spheres
+        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 1.5e-6],
     },
     "convergence-3d-hard-spheres": {
         "d": 3,
@@ -1004,8 +1006,8 @@ def _task_cost(task: tuple) -> float:
 def _cache_path(cache, task: tuple):
     from pathlib import Path
 
-    name, _, rate, seed = task
-    return Path(cache) / f"{name}-{rate:g}-{seed}.json" if cache else None
+    name, spec, rate, seed = task
+    return Path(cache) / f"{name}-N{spec['particles']}-{rate:g}-{seed}.json" if cache else None
 
 
 def run_replicas(tasks: list[tuple], cache=None, workers: int = 2, progress=None) -> dict:
