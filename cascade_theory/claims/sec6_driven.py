@@ -115,9 +115,9 @@ def _ensemble_levels(convergence: Path) -> tuple[list[str], list[Verdict], Verdi
     for s in scenes:
         last = max(s.points, key=lambda p: p.V_over_v0)
         dev = last.sigma_local - s.sigma_theory
-        v = combine(_scan_verdicts(s, last.sigma_local, last.sem))
+        v = combine(_scan_verdicts(s, last.sigma_local, last.sem, extrapolation=False))
         v = v._replace(reason=v.reason.replace("the extrapolation", "it"))
-        limit = combine(_scan_verdicts(s, s.extrapolated, s.err))
+        limit = combine(_scan_verdicts(s, s.extrapolated, s.err, extrapolation=True))
         if v.status == "disagrees" and limit.status == "agrees":  # a finite-range offset
             v = Verdict(
                 Status.QUALIFIED,
@@ -395,7 +395,7 @@ def _estimator_check(s) -> Verdict:
     return estimator_status(value - s.sigma_theory, sem, x)
 
 
-def _scan_verdicts(s, value: float, err: float | None) -> list[Verdict]:
+def _scan_verdicts(s, value: float, err: float | None, *, extrapolation: bool) -> list[Verdict]:
     """A scan's value against Eq. (main), with the ensembles', form's and estimator's checks.
 
     The checks apply where the file has them; a rejected form or estimator leaves the
@@ -404,7 +404,7 @@ def _scan_verdicts(s, value: float, err: float | None) -> list[Verdict]:
     if s.ensemble_p is None and s.gas_minus_thermal is None:  # a file of single runs
         return [convergence_status(value, err, s.sigma_theory)]
     checks = [ensembles_status(s.ensemble_p), _estimator_check(s)]
-    if value == s.extrapolated and s.fit_chi2_dof is not None:
+    if extrapolation and s.fit_chi2_dof is not None:
         checks.append(fit_form_status(*s.fit_chi2_dof))
     if any(c.status != "agrees" for c in checks[1:]):  # no measurement: no disagreement either
         return checks
@@ -435,7 +435,7 @@ def convergence_claim(path: Path = CONVERGENCE) -> Claim:
     scenes, provenance = loaded
     rows, verdicts = [], []
     for s in scenes:
-        v = combine(_scan_verdicts(s, s.extrapolated, s.err))
+        v = combine(_scan_verdicts(s, s.extrapolated, s.err, extrapolation=True))
         verdicts.append(v._replace(reason=f"{s.name}: {v.reason}" if v.reason else ""))
         rows.append(_scan_row(s))
     verdict = combine(verdicts)

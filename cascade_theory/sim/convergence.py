@@ -48,6 +48,7 @@ __all__ = [
     "SCANS",
     "THERMAL_LINES",
     "Point",
+    "cascade_estimate",
     "central_window",
     "combine_point",
     "convergence_markdown",
@@ -55,6 +56,7 @@ __all__ = [
     "fit_fixed_power",
     "fit_log_correction",
     "fit_power_correction",
+    "fit_window",
     "local_exponent",
     "long_range_thermal",
     "main",
@@ -72,9 +74,6 @@ __all__ = [
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 
-# The scans (issue 18, item 2): base scene, injection rates, particles and the number
-# of lottery awards in the measured half of each run (default 4000), which fixes the
-# duration per rate.
 # The scans (issue 18, item 2; ensembles and range, issue 28): base scene, injection
 # rates, particles per replica, replicas per ensemble, and the lottery awards of one
 # replica's measured half (the duration per rate follows: awards / (rate N / 2)).  Four
@@ -214,6 +213,43 @@ def central_window(v0: float, V: float) -> tuple[float, float]:
     return v0 * x**0.25, v0 * x**0.75
 
 
+def _window_bins(edges: np.ndarray, window: tuple[float, float], minimum: int = 4):
+    """``(i, j)``: the bins ``i .. j - 1`` wholly inside ``window`` (at least ``minimum``)."""
+    lo, hi = window
+    idx = np.nonzero((edges[:-1] >= lo * (1 - 1e-12)) & (edges[1:] <= hi * (1 + 1e-12)))[0]
+    if len(idx) < minimum:
+        raise ValueError(f"window [{lo:.4g}, {hi:.4g}] holds fewer than {minimum} bins")
+    return int(idx[0]), int(idx[-1]) + 1
+
+
+def fit_window(v0: float, V: float, period: float | None = None) -> tuple[float, float]:
+    """The fitting window of a scan: the central half of ``ln(V/v0)``, or ``[4 v0, V/4]``.
+
+    With a period (1D hard spheres) the wide window spans several periods of the
+    modulation, which is fitted.
+
+    Examples
+    --------
+    >>> fit_window(1.0, 1e4), fit_window(1.0, 1e4, 0.69)
+    ((10.0, 1000.0), (4.0, 2500.0))
+    """
+    return (4 * v0, V / 4) if period else central_window(v0, V)
+
+
+def cascade_estimate(batch_counts, edges, d: int, window, period=None) -> tuple[float, float]:
+    """A cascade's local exponent: the pooled fit and the batches' standard error.
+
+    Examples
+    --------
+    >>> edges = np.logspace(-1, 3, 41)
+    >>> masses = np.diff(edges ** -2.0) / -2.0  # speed density v^-3: sigma = 4 in d = 2
+    >>> [round(v, 6) for v in cascade_estimate(np.array([masses] * 3), edges, 2, (1, 100))]
+    [4.0, 0.0]
+    """
+    _, sem = local_exponent(batch_counts, edges, d, window, period)
+    return pooled_exponent(np.sum(batch_counts, axis=0), edges, d, window, period), sem
+
+
 def local_exponent(
     block_counts: np.ndarray,
     edges: np.ndarray,
@@ -234,14 +270,9 @@ def local_exponent(
     >>> round(s, 6), round(sem, 6)
     (4.0, 0.0)
     """
-    lo, hi = window
-    idx = np.nonzero((edges[:-1] >= lo * (1 - 1e-12)) & (edges[1:] <= hi * (1 + 1e-12)))[0]
-    if len(idx) < 4:
-        raise ValueError(f"window [{lo:.4g}, {hi:.4g}] holds fewer than 4 bins")
-    sub = edges[idx[0] : idx[-1] + 2]
-    est = np.array(
-        [modulated_fit(c[idx[0] : idx[-1] + 1], sub, period)[0] + d - 1 for c in block_counts]
-    )
+    i, j = _window_bins(edges, window)
+    sub = edges[i : j + 1]
+    est = np.array([modulated_fit(c[i:j], sub, period)[0] + d - 1 for c in block_counts])
     return float(est.mean()), float(est.std(ddof=1) / math.sqrt(len(est)))
 
 
@@ -264,12 +295,9 @@ def pooled_exponent(
     >>> round(pooled_exponent(1e6 * masses, edges, 2, (1, 100)), 6)
     4.0
     """
-    lo, hi = window
-    idx = np.nonzero((edges[:-1] >= lo * (1 - 1e-12)) & (edges[1:] <= hi * (1 + 1e-12)))[0]
-    if len(idx) < 4:
-        raise ValueError(f"window [{lo:.4g}, {hi:.4g}] holds fewer than 4 bins")
-    sub = edges[idx[0] : idx[-1] + 2]
-    return modulated_fit(np.asarray(counts)[idx[0] : idx[-1] + 1], sub, period)[0] + d - 1
+    i, j = _window_bins(edges, window)
+    sub = edges[i : j + 1]
+    return modulated_fit(np.asarray(counts)[i:j], sub, period)[0] + d - 1
 
 
 def _scene_dict(name: str, spec: dict, rate: float, snapshots: int, seed: int) -> dict:
@@ -309,14 +337,12 @@ def _thermal_local(spec: dict, V: float, v0: float, edges, pooled, seed: int, bl
     from .thermal import Bulk, thermal_cascade
 
     d, period = spec["d"], spec.get("period")
-    window = (4 * v0, V / 4) if period else central_window(v0, V)
+    window = fit_window(v0, V, period)
     bulk = Bulk(edges, pooled, window[0] / 2)
     out = thermal_cascade(
         d, spec["lam"], 0.0, V, bulk, edges, lines=THERMAL_LINES, batches=blocks, seed=seed
     )
-    counts = out["batch_counts"]
-    _, sem = local_exponent(counts, edges, d, window, period)
-    return pooled_exponent(counts.sum(axis=0), edges, d, window, period), sem
+    return cascade_estimate(out["batch_counts"], edges, d, window, period)
 
 
 def measure_replica(task: tuple) -> dict:
@@ -344,7 +370,7 @@ def measure_replica(task: tuple) -> dict:
     block_counts = np.array([b.sum(axis=0) for b in np.array_split(snaps, blocks)])
     v0, V = res["v0"], res["V"]
     period = spec.get("period")
-    window = (4 * v0, V / 4) if period else central_window(v0, V)
+    window = fit_window(v0, V, period)
     pooled = snaps.sum(axis=0)
     s = pooled_exponent(pooled, edges, spec["d"], window, period)
     s_blocks, sem_blocks = local_exponent(block_counts, edges, spec["d"], window, period)
@@ -457,6 +483,26 @@ def fit_power_correction(x, y, sem) -> dict:
     }
 
 
+def _linear_fit(columns, y, sem) -> tuple[dict, np.ndarray]:
+    """Weighted least squares of ``y = s_inf + sum_i a_i columns_i``: fit and parameters.
+
+    The error of ``s_inf`` is scaled as in :func:`_scaled_error`.
+    """
+    y, sem = np.asarray(y, dtype=float), np.asarray(sem, dtype=float)
+    A = np.column_stack([np.ones_like(y), *columns]) / sem[:, None]
+    par, *_ = np.linalg.lstsq(A, y / sem, rcond=None)
+    cov = np.linalg.inv(A.T @ A)
+    chi2 = float(np.sum((A @ par - y / sem) ** 2))
+    dof = len(y) - len(par)
+    return {
+        "sigma": float(par[0]),
+        "err": _scaled_error(cov, chi2, dof),
+        "a": float(par[1]),
+        "chi2": chi2,
+        "dof": dof,
+    }, par
+
+
 def fit_fixed_power(x, y, sem, w) -> dict:
     """Fit ``y = s_inf + a x^-w`` (or ``+ sum_i a_i x^-w_i``), the ``w`` fixed.
 
@@ -472,22 +518,12 @@ def fit_fixed_power(x, y, sem, w) -> dict:
     >>> round(fit["sigma"], 9), round(fit["a"], 9), fit["w"], fit["dof"]
     (3.2, 0.4, 0.3, 1)
     """
-    x, y, sem = (np.asarray(v, dtype=float) for v in (x, y, sem))
+    x = np.asarray(x, dtype=float)
     ws = [float(v) for v in np.atleast_1d(w)]
-    A = np.column_stack([np.ones_like(x), *(x**-wi for wi in ws)]) / sem[:, None]
-    par, *_ = np.linalg.lstsq(A, y / sem, rcond=None)
-    cov = np.linalg.inv(A.T @ A)
-    chi2 = float(np.sum((A @ par - y / sem) ** 2))
-    dof = len(x) - 1 - len(ws)
-    return {
-        "sigma": float(par[0]),
-        "err": _scaled_error(cov, chi2, dof),
-        "a": float(par[1]),
-        "amplitudes": [float(v) for v in par[1:]],
-        "w": ws[0] if np.ndim(w) == 0 else ws,
-        "chi2": chi2,
-        "dof": dof,
-    }
+    fit, par = _linear_fit([x**-wi for wi in ws], y, sem)
+    fit["amplitudes"] = [float(v) for v in par[1:]]
+    fit["w"] = ws[0] if np.ndim(w) == 0 else ws
+    return fit
 
 
 def fit_log_correction(x, y, sem) -> dict:
@@ -500,19 +536,7 @@ def fit_log_correction(x, y, sem) -> dict:
     >>> round(fit["sigma"], 9), round(fit["a"], 9), fit["dof"]
     (2.0, 1.0, 1)
     """
-    x, y, sem = (np.asarray(v, dtype=float) for v in (x, y, sem))
-    A = np.column_stack([np.ones_like(x), 1 / np.log(x)]) / sem[:, None]
-    par, *_ = np.linalg.lstsq(A, y / sem, rcond=None)
-    cov = np.linalg.inv(A.T @ A)
-    chi2 = float(np.sum((A @ par - y / sem) ** 2))
-    dof = len(x) - 2
-    return {
-        "sigma": float(par[0]),
-        "err": _scaled_error(cov, chi2, dof),
-        "a": float(par[1]),
-        "chi2": chi2,
-        "dof": dof,
-    }
+    return _linear_fit([1 / np.log(np.asarray(x, dtype=float))], y, sem)[0]
 
 
 def modulation(
@@ -533,11 +557,10 @@ def modulation(
     >>> 2.9 < m["sigma"] < 3.1 and m["amplitude"] > 0.1
     True
     """
-    lo, hi = window
-    idx = np.nonzero((edges[:-1] >= lo * (1 - 1e-12)) & (edges[1:] <= hi * (1 + 1e-12)))[0]
-    sub = edges[idx[0] : idx[-1] + 2]
-    fits = np.array([modulated_fit(c[idx[0] : idx[-1] + 1], sub, period) for c in block_counts])
-    plain = np.array([modulated_fit(c[idx[0] : idx[-1] + 1], sub)[0] for c in block_counts])
+    i, j = _window_bins(edges, window, minimum=1)
+    sub = edges[i : j + 1]
+    fits = np.array([modulated_fit(c[i:j], sub, period) for c in block_counts])
+    plain = np.array([modulated_fit(c[i:j], sub)[0] for c in block_counts])
     root_b = math.sqrt(len(fits))
     a, b = fits[:, 1].mean(), fits[:, 2].mean()
     return {
@@ -793,16 +816,15 @@ def long_range_thermal(spec: dict, ranges=LONG_RANGE, seed: int = 7) -> list[dic
     from .thermal import maxwellian_bulk, thermal_cascade
 
     d, period = spec["d"], spec.get("period")
+    edges = log_edges(1e-6, 1e8, per_decade=10)  # the gas's bins
     rows = []
     for x in ranges:
-        lo, hi = (4.0, x / 4) if period else central_window(1.0, x)
-        edges = log_edges(1e-6, 1e8, per_decade=10)  # the gas's bins
+        window = fit_window(1.0, x, period)
         out = thermal_cascade(
-            d, spec["lam"], 0.0, float(x), maxwellian_bulk(d, 1.0, lo / 2), edges,
+            d, spec["lam"], 0.0, float(x), maxwellian_bulk(d, 1.0, window[0] / 2), edges,
             lines=THERMAL_LINES, batches=20, seed=seed,
         )  # fmt: skip
-        s = pooled_exponent(out["batch_counts"].sum(axis=0), edges, d, (lo, hi), period)
-        _, sem = local_exponent(out["batch_counts"], edges, d, (lo, hi), period)
+        s, sem = cascade_estimate(out["batch_counts"], edges, d, window, period)
         rows.append({"V_over_v0": float(x), "sigma_local": s, "sem": sem})
     return rows
 
