@@ -606,23 +606,23 @@ def _weighted_mean(y, e) -> dict:
     return {"mean": mean, "err": err, "chi2": chi2, "dof": dof}
 
 
-def thermal_comparison(points: list[Point], period: float | None, theory: float) -> dict | None:
-    """Gas against the thermal-target cascade at the same ``V/v0``, and the corrected limit.
+def thermal_comparison(points: list[Point], period: float | None) -> dict | None:
+    """Gas against the thermal-target cascade at the same ``V/v0``, rate by rate.
 
     At every rate, ``gas - thermal`` (error: both scatters combined) is what the
-    nonlinear gas adds to the linear theory at that range; the linear theory's own
-    finite-range correction is ``thermal - sigma``, so ``sigma_inf = sigma + the
-    weighted mean of gas - thermal`` (error scaled by ``sqrt(chi2/dof)`` when above 1)
-    is the gas's limit corrected by theory, not by a guessed form.  ``None`` when the
-    points carry no thermal values.
+    nonlinear gas adds to the linear theory at that range.  Returns the rows and
+    their weighted mean (error scaled by ``sqrt(chi2/dof)`` when above 1), with
+    ``chi2`` of a constant difference; ``None`` when the points carry no thermal
+    values.  (The limit itself comes from :func:`fit_fixed_power`: the
+    difference need not be constant.)
 
     Examples
     --------
     >>> pts = [Point(1e-3, x, 3.2 + 1 / math.log(x), 0.01, None, None, 0.0, None, 4, 0.01,
     ...              3.2 + 1 / math.log(x) + dy, 0.01) for x, dy in ((100.0, 0.01), (1e3, -0.01))]
-    >>> c = thermal_comparison(pts, None, 3.2)
-    >>> round(c["sigma"], 9), c["dof"], [round(r["z"], 6) for r in c["rates"]]
-    (3.2, 1, [-0.707107, 0.707107])
+    >>> c = thermal_comparison(pts, None)
+    >>> round(c["gas_minus_thermal"], 9), c["dof"], [round(r["z"], 6) for r in c["rates"]]
+    (0.0, 1, [-0.707107, 0.707107])
     """
     use = [pt for pt in _usable(points, period) if pt.sigma_thermal is not None]
     if len(use) < 1:
@@ -645,7 +645,6 @@ def thermal_comparison(points: list[Point], period: float | None, theory: float)
         for pt, yi, di, ei in zip(use, y, diff, err, strict=True)
     ]
     return {
-        "sigma": theory + wm["mean"],
         "err": wm["err"],
         "gas_minus_thermal": wm["mean"],
         "chi2": wm["chi2"],
@@ -773,7 +772,7 @@ def scan_entry(
     period = spec.get("period")
     x, y, e = _series(points, period)
     power, log = fit_power_correction(x, y, e), fit_log_correction(x, y, e)
-    thermal = thermal_comparison(points, period, theory)
+    thermal = thermal_comparison(points, period)
     theory_fit, extrapolated, how = _extrapolation(x, y, e, exponents, log)
     entry = {
         "d": int(spec["d"]),

@@ -46,7 +46,7 @@ def _first_collision(d, lam, r):
     s = GasState(2, d, lam, r, seed=3)
     u = np.random.default_rng(7).normal(size=(2, d))
     s.set_velocities(u)
-    before = s.u.copy()  # rows in class order
+    before = s.u.copy()
     step = 1e-3 * s.tau0
     while s.collisions == 0:
         run_gas_until(s, s.t + step, None, 0.0)

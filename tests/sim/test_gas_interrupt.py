@@ -173,7 +173,7 @@ def test_a_paused_call_leaves_a_consistent_gas_before_t_stop():
     args = (*s.classes, s.lam, s.c_lam, s.p, 0.0, 1e9 * s.tau0, 1, 0.01 / s.tau0, 0.0, 1e300)
     k = s.kinetics
     t = kernels.run_kernel(s.x, s.d, *args, s.acc, np.zeros(2), np.zeros(2), k.law_kind, k.law_par,
-                 k.masses, k.rate_f, carry, 5000)  # fmt: skip
+                 k.masses, k.rate_f, carry, 5000, s.stream)  # fmt: skip
     s.t = t
     assert 0 < t < 1e9 * s.tau0 and carry[kernels.CARRY_PAUSED] == 1.0
     assert s.candidates + s.acc[kernels.ACC_INJECTIONS] == 5000

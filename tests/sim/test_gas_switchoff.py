@@ -255,13 +255,18 @@ def small_run():
 
 @pytest.mark.slow
 def test_engine_collapses_onto_phi_2_with_the_derived_haff_slope(small_run):
-    """N = 20000, 200 branches (errors about twice the scene's): acceptance, Haff within three
-    jackknife errors (a 10% wrong rate is 11 errors), and both wrong shapes rejected."""
+    """N = 20000, 200 branches (errors about twice the scene's): the collapse, Haff within three
+    jackknife errors (a 10% wrong rate is 11 errors), and both wrong shapes rejected.
+
+    The collapse bounds are the spread of this small run, not the scene's acceptance (0.05):
+    over seeds 1-18 of each random stream (numba's and the kernel's xoshiro256+), max_deviation
+    ranged 0.027-0.064 and chi2/dof 0.6-2.9; the wrong shape phi_2 at lam = 1/2 gives 0.18 and
+    about 60."""
     coll = small_run["collapse"]
     haff, shapes = coll["haff"], coll["shapes"]
     assert haff["a_theory"] == pytest.approx((1 - 1 / 20000) / math.pi, rel=1e-12)
-    assert coll["max_deviation"] <= 0.05
-    assert shapes["phi_2"]["chi2_dof"] < 2
+    assert coll["max_deviation"] <= 0.08
+    assert shapes["phi_2"]["chi2_dof"] < 4
     assert abs(haff["a"] - haff["a_theory"]) < 3 * haff["a_error"]
     assert 0.1 * haff["a_theory"] > 8 * haff["a_error"]
     assert abs(shapes["phi_1"]["haff_slope"] - haff["a_theory"]) > 10 * haff["a_error"]

@@ -32,6 +32,14 @@ draw touches one row of memory; a class change is one row swap per class
 boundary crossed.  For Maxwell molecules (``lam = 0``) every uniform pair is
 accepted and there are no classes.
 
+Random numbers: the event loop draws its uniforms from a xoshiro256+ stream
+whose state belongs to the gas (:func:`stream_state`, seeded by
+``SeedSequence``; Blackman and Vigna 2021).  Numba's Mersenne twister cost
+6.5 ns a number against 0.6 ns, half the time of a Maxwell-molecule collision
+(measured).  The rare normal and Beta draws (injection at a temperature,
+``d > 3`` directions, a Beta law of ``r``) come from numba's generator,
+seeded by :func:`seed_kernel`.
+
 Collision models (:func:`gas_collision`): the paper's; ``r`` drawn afresh at
 each collision from a uniform, Beta or finite law (the rate does not depend on
 ``r``, so the majorant is unchanged and the drawn ``r`` enters both the rule and
@@ -92,6 +100,8 @@ __all__ = [
     "run_kernel",
     "seed_kernel",
     "speed_squares_kernel",
+    "stream_state",
+    "uniforms",
 ]
 
 QCLS = 4  # classes per octave of m = |u|^lam
@@ -125,30 +135,91 @@ LAW_FINITE = 3
 
 @njit(cache=True)
 def seed_kernel(seed):
-    """Seed numba's random stream (the kernels draw from it, not from numpy's)."""
+    """Seed numba's random stream (the kernels' rare normal and Beta draws come from it)."""
     np.random.seed(seed)
 
 
+def stream_state(seed: int) -> np.ndarray:
+    """The four 64-bit words of a kernel stream (xoshiro256+), from ``SeedSequence(seed)``.
+
+    Examples
+    --------
+    >>> s = stream_state(1)
+    >>> s.dtype, s.shape, bool(s.any())
+    (dtype('uint64'), (4,), True)
+    """
+    words = np.random.SeedSequence(seed).generate_state(4, np.uint64)
+    if not words.any():  # the one state xoshiro cannot leave (probability 2^-256)
+        raise ValueError(f"seed = {seed} gives the all-zero stream state")
+    return words
+
+
 @njit(cache=True, inline="always")
-def _exponential(rate):
+def _rotl(v, k):
+    return (v << np.uint64(k)) | (v >> np.uint64(64 - k))
+
+
+@njit(cache=True, inline="always")
+def _uniform(rs):
+    """A double uniform on [0, 1) from the stream ``rs`` (xoshiro256+, its 53 high bits).
+
+    Blackman and Vigna's generator for floating-point numbers: ten times the
+    speed of numba's Mersenne twister in the event loop (measured 0.6 ns a
+    number against 6.5 ns), with a state that belongs to the gas.
+    """
+    s0, s1, s2, s3 = rs[0], rs[1], rs[2], rs[3]
+    result = s0 + s3
+    t = s1 << np.uint64(17)
+    s2 ^= s0
+    s3 ^= s1
+    s1 ^= s2
+    s0 ^= s3
+    s2 ^= t
+    s3 = _rotl(s3, 45)
+    rs[0], rs[1], rs[2], rs[3] = s0, s1, s2, s3
+    return (result >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+
+
+def uniforms(rs: np.ndarray, k: int) -> np.ndarray:
+    """``k`` draws of the kernel stream ``rs`` (advanced in place), for tests.
+
+    Examples
+    --------
+    >>> u = uniforms(stream_state(1), 1000)
+    >>> bool(0.0 <= u.min() and u.max() < 1.0)
+    True
+    """
+    return _uniforms(rs, int(k))
+
+
+@njit(cache=True)
+def _uniforms(rs, k):
+    out = np.empty(k)
+    for i in range(k):
+        out[i] = _uniform(rs)
+    return out
+
+
+@njit(cache=True, inline="always")
+def _exponential(rate, rs):
     if rate <= 0.0:
         return math.inf
-    return -math.log(1.0 - np.random.random()) / rate
+    return -math.log(1.0 - _uniform(rs)) / rate
 
 
 @njit(cache=True, inline="always")
-def _unit_vector(d, out):
+def _unit_vector(d, out, rs):
     if d == 1:
-        out[0] = 1.0 if np.random.random() < 0.5 else -1.0
+        out[0] = 1.0 if _uniform(rs) < 0.5 else -1.0
         return
     if d == 2:
-        angle = 2.0 * math.pi * np.random.random()
+        angle = 2.0 * math.pi * _uniform(rs)
         out[0] = math.cos(angle)
         out[1] = math.sin(angle)
         return
     if d == 3:  # Archimedes: z uniform on [-1, 1]
-        z = 2.0 * np.random.random() - 1.0
-        angle = 2.0 * math.pi * np.random.random()
+        z = 2.0 * _uniform(rs) - 1.0
+        angle = 2.0 * math.pi * _uniform(rs)
         rho = math.sqrt(1.0 - z * z)
         out[0] = rho * math.cos(angle)
         out[1] = rho * math.sin(angle)
@@ -164,16 +235,16 @@ def _unit_vector(d, out):
 
 
 @njit(cache=True, inline="always")
-def _partner(n, i):
+def _partner(n, i, rs):
     """A row uniform among the n - 1 others than i."""
-    j = int(np.random.random() * (n - 1))
+    j = int(_uniform(rs) * (n - 1))
     return j + 1 if j >= i else j
 
 
 @njit(cache=True, inline="always")
-def _normal_relative(x, d, i, j, nvec):
+def _normal_relative(x, d, i, j, nvec, rs):
     """(u_i - u_j).n for a fresh uniform unit vector n (stored in nvec)."""
-    _unit_vector(d, nvec)
+    _unit_vector(d, nvec, rs)
     gn = 0.0
     for c in range(d):
         gn += (x[i, c] - x[j, c]) * nvec[c]
@@ -181,7 +252,7 @@ def _normal_relative(x, d, i, j, nvec):
 
 
 @njit(cache=True, inline="always")
-def _normal_weighted(x, d, i, j, nvec, g):
+def _normal_weighted(x, d, i, j, nvec, g, rs):
     """Hard spheres, d <= 3: n drawn with density proportional to |g.n|; returns (g.n, |g|)."""
     gg = 0.0
     for c in range(d):
@@ -196,15 +267,15 @@ def _normal_weighted(x, d, i, j, nvec, g):
     for c in range(d):
         g[c] /= gabs
     if d == 2:  # angle to g with density cos(theta)/2 on (-pi/2, pi/2): sin(theta) uniform
-        s = 2.0 * np.random.random() - 1.0
+        s = 2.0 * _uniform(rs) - 1.0
         co = math.sqrt(1.0 - s * s)
         nvec[0] = co * g[0] - s * g[1]
         nvec[1] = co * g[1] + s * g[0]
         return gabs * co, gabs
     # d == 3: cos(theta) = sqrt(U) has density 2 cos(theta) on the hemisphere around g
-    co = math.sqrt(np.random.random())
+    co = math.sqrt(_uniform(rs))
     si = math.sqrt(1.0 - co * co)
-    phi = 2.0 * math.pi * np.random.random()
+    phi = 2.0 * math.pi * _uniform(rs)
     a0, a1 = (1.0, 0.0) if abs(g[0]) < 0.6 else (0.0, 1.0)  # an axis not along g
     e10, e11, e12 = -g[2] * a1, g[2] * a0, g[0] * a1 - g[1] * a0  # g x a, then normalised
     norm = math.sqrt(e10 * e10 + e11 * e11 + e12 * e12)
@@ -258,13 +329,13 @@ def _speed_pow(x, d, i, lam):
 
 
 @njit(cache=True)
-def _kick(x, d, i, j, energy, nvec):
+def _kick(x, d, i, j, energy, nvec, rs):
     """Add kinetic energy ``energy`` to the pair (i, j), conserving momentum exactly.
 
     Particle i gets ``+delta e`` and j gets ``-delta e`` along a random unit vector
     e; ``delta^2 + delta (u_i - u_j).e = energy`` fixes ``delta >= 0``.
     """
-    _unit_vector(d, nvec)
+    _unit_vector(d, nvec, rs)
     c = 0.0
     for k in range(d):
         c += (x[i, k] - x[j, k]) * nvec[k]
@@ -385,7 +456,7 @@ def _reclass(x, d, r, track, bounds, start, tree):
 
 
 @njit(cache=True, inline="always")
-def _draw_by_class(start, tree, total):
+def _draw_by_class(start, tree, total, rs):
     """A row with probability proportional to its class bound.
 
     The class comes from the Fenwick tree of class totals (a branch-free walk:
@@ -393,7 +464,7 @@ def _draw_by_class(start, tree, total):
     """
     # fenwick_find's walk, for the fixed KCLS = 2^7 leaves: with the size a
     # compile-time constant the walk unrolls (4% faster overall, measured)
-    target = np.random.random() * total
+    target = _uniform(rs) * total
     k = 0
     step = KCLS // 2
     while step > 0:
@@ -404,7 +475,7 @@ def _draw_by_class(start, tree, total):
         step //= 2
     while start[k + 1] == start[k]:  # an empty class hit through round-off: next one down
         k = k - 1 if k > 0 else KCLS - 1
-    return start[k] + int(np.random.random() * (start[k + 1] - start[k]))
+    return start[k] + int(_uniform(rs) * (start[k + 1] - start[k]))
 
 
 @njit(cache=True, inline="always")
@@ -418,15 +489,15 @@ def _update_pair(x, d, lam, i, j, bounds, start, tree):
 
 
 @njit(cache=True, inline="always")
-def _draw_r(kind, par):
+def _draw_r(kind, par, rs):
     """A restitution coefficient from the law ``kind`` (LAW_*) with parameters ``par``."""
     if kind == LAW_UNIFORM:  # par = (lo, hi)
-        return par[0] + (par[1] - par[0]) * np.random.random()
+        return par[0] + (par[1] - par[0]) * _uniform(rs)
     if kind == LAW_BETA:  # par = (a, b)
         return np.random.beta(par[0], par[1])
     # LAW_FINITE: par = (K, r_0 .. r_K-1, cumulative weights w_0 .. w_0 + .. + w_K-1)
     k_max = int(par[0])
-    u = np.random.random()
+    u = _uniform(rs)
     k = 0
     while k < k_max - 1 and u >= par[1 + k_max + k]:
         k += 1
@@ -452,12 +523,12 @@ def _apply_masses(x, d, i, j, gn, nvec, r, mi, mj):
 
 
 @njit(cache=True)
-def _kick_masses(x, d, i, j, energy, nvec, mi, mj):
+def _kick_masses(x, d, i, j, energy, nvec, mi, mj, rs):
     """:func:`_kick` with masses: ``u_i += delta e/m_i``, ``u_j -= delta e/m_j``.
 
     ``delta^2/(2 mu) + delta (u_i - u_j).e = energy`` fixes ``delta >= 0``.
     """
-    _unit_vector(d, nvec)
+    _unit_vector(d, nvec, rs)
     c = 0.0
     for k in range(d):
         c += (x[i, k] - x[j, k]) * nvec[k]
@@ -504,6 +575,7 @@ def run_kernel(
     rate_f,
     carry,
     budget,
+    rs,
 ):
     """Advance to t_stop, or pause after ``budget`` events.
 
@@ -516,7 +588,8 @@ def run_kernel(
     carry: (pending injection time, bound total, paused flag).  A pause saves the
     loop's state at the top of an iteration, so a resumed call continues the
     same random stream as one uninterrupted call; the returned time is then
-    below t_stop and carry[CARRY_PAUSED] = 1.
+    below t_stop and carry[CARRY_PAUSED] = 1.  rs: the state of the stream
+    (:func:`stream_state`), advanced in place.
     """
     n = x.shape[0]
     q1 = 1.0 - p
@@ -540,7 +613,7 @@ def run_kernel(
                 acc[ACC_SINCE_REBASE] = 0
             else:  # the classes persist between calls; the total is the tree's
                 total = tree_total(tree)
-        t_inj = t + _exponential(inj_rate)  # the injection clock (memoryless: fresh per call)
+        t_inj = t + _exponential(inj_rate, rs)  # the injection clock (memoryless: fresh per call)
     events = 0
     while True:
         if events >= budget:
@@ -555,11 +628,11 @@ def run_kernel(
             coll_rate = (n - 1) / n * c_lam * total
         else:
             coll_rate = (n - 1) / n * total
-        t_coll = t + _exponential(coll_rate)
+        t_coll = t + _exponential(coll_rate, rs)
         if t_inj < t_coll and t_inj < inj_until and t_inj < t_stop:
             t = t_inj  # the pending collision clock is dropped: memoryless, rate changes
-            k = int(np.random.random() * n)
-            kk = _partner(n, k)
+            k = int(_uniform(rs) * n)
+            kk = _partner(n, k, rs)
             if inj_kind == 1:  # lottery: award the loss counter
                 energy = acc[ACC_LOSS_COUNTER]
                 acc[ACC_LOSS_COUNTER] = 0.0
@@ -570,9 +643,9 @@ def run_kernel(
                     energy += 0.5 * temperature * z * z
             if mixture:
                 mk, mkk = masses[int(x[k, d + 2])], masses[int(x[kk, d + 2])]
-                _kick_masses(x, d, k, kk, energy, nvec, mk, mkk)
+                _kick_masses(x, d, k, kk, energy, nvec, mk, mkk, rs)
             else:
-                _kick(x, d, k, kk, energy, nvec)
+                _kick(x, d, k, kk, energy, nvec, rs)
             acc[ACC_INJECTED] += energy
             acc[ACC_INJECTIONS] += 1
             acc[ACC_AWARDED] += energy
@@ -582,35 +655,35 @@ def run_kernel(
                     total = _rebase(x, d, bounds, start, tree, count, cls, old)
                 else:
                     total += step
-            t_inj = t + _exponential(inj_rate)
+            t_inj = t + _exponential(inj_rate, rs)
             continue
         if t_coll >= t_stop:
             return t_stop
         t = t_coll
         acc[ACC_CANDIDATES] += 1
         if lam == 0.0:
-            i = int(np.random.random() * n)
-            j = _partner(n, i)
-            gn = _normal_relative(x, d, i, j, nvec)
-            if thin and np.random.random() >= rate_f[int(x[i, d + 2]), int(x[j, d + 2])]:
+            i = int(_uniform(rs) * n)
+            j = _partner(n, i, rs)
+            gn = _normal_relative(x, d, i, j, nvec, rs)
+            if thin and _uniform(rs) >= rate_f[int(x[i, d + 2]), int(x[j, d + 2])]:
                 continue
         else:
-            i = _draw_by_class(start, tree, total)
-            j = _partner(n, i)
+            i = _draw_by_class(start, tree, total, rs)
+            j = _partner(n, i, rs)
             bound = bounds[int(x[i, d + 1])] + bounds[int(x[j, d + 1])]
             f = rate_f[int(x[i, d + 2]), int(x[j, d + 2])] if thin else 1.0
             if direct:
-                gn, gabs = _normal_weighted(x, d, i, j, nvec, g)
-                if np.random.random() * bound >= f * gabs:
+                gn, gabs = _normal_weighted(x, d, i, j, nvec, g, rs)
+                if _uniform(rs) * bound >= f * gabs:
                     continue
             else:
-                gn = _normal_relative(x, d, i, j, nvec)
-                if np.random.random() * bound >= f * abs(gn) ** lam:
+                gn = _normal_relative(x, d, i, j, nvec, rs)
+                if _uniform(rs) * bound >= f * abs(gn) ** lam:
                     continue
         if law_kind == LAW_POINT:
             pp, qq, rr = p, q1, r_fixed
         else:  # r drawn afresh for this collision
-            rr = _draw_r(law_kind, law_par)
+            rr = _draw_r(law_kind, law_par, rs)
             pp = 0.5 * (1.0 - rr)
             qq = 1.0 - pp
         if mixture:
@@ -648,17 +721,17 @@ def speed_squares_kernel(x, d):
 
 
 @njit(cache=True)
-def plain_kernel(x, d, lam, p, n_trials, bound):
+def plain_kernel(x, d, lam, p, n_trials, bound, rs):
     """Plain acceptance-rejection with one global bound: accepted collisions in n_trials."""
     n = x.shape[0]
     nvec = np.zeros(d)
     q1 = 1.0 - p
     accepted = 0
     for _ in range(n_trials):
-        i = int(np.random.random() * n)
-        j = _partner(n, i)
-        gn = _normal_relative(x, d, i, j, nvec)
-        if np.random.random() * bound >= abs(gn) ** lam:
+        i = int(_uniform(rs) * n)
+        j = _partner(n, i, rs)
+        gn = _normal_relative(x, d, i, j, nvec, rs)
+        if _uniform(rs) * bound >= abs(gn) ** lam:
             continue
         _apply_rule(x, d, i, j, gn, nvec, q1)
         accepted += 1

@@ -24,6 +24,7 @@ from .kernels import (
     run_kernel,
     seed_kernel,
     speed_squares_kernel,
+    stream_state,
 )
 from .kinetics import gas_collision
 
@@ -74,6 +75,7 @@ class GasState:
         kin = gas_collision(model)
         d = kin.d
         seed_kernel(seed)
+        self.stream = stream_state(seed)  # the event loop's uniforms
         rng = np.random.default_rng(seed)
         u = rng.uniform(-1.0, 1.0, size=(n, d))  # Sec. VI: uniform on [-1, 1]
         self.model, self.kinetics = model, kin
@@ -230,6 +232,7 @@ def run_gas_until(
             kin.rate_f,
             carry,
             int(chunk),
+            state.stream,
         )
         if carry[CARRY_PAUSED] == 0.0:
             return
@@ -243,4 +246,5 @@ def plain_rejection_rate(state: GasState, trials: int) -> tuple[int, float]:
     umax = float(np.sqrt(np.max(np.sum(state.u * state.u, axis=1))))
     bound = (2 * umax) ** state.lam
     x = state.x.copy()
-    return int(plain_kernel(x, state.d, state.lam, state.p, trials, bound)), bound
+    rs = state.stream.copy()  # the state's own stream stays where it was
+    return int(plain_kernel(x, state.d, state.lam, state.p, trials, bound, rs)), bound
