@@ -419,21 +419,26 @@ def scaling_regime_status(
 
 
 @rule(A, Q, D)
-def convergence_status(extrapolated: float, err: float | None, theory: float) -> tuple[Status, str]:
-    """An extrapolation against the theory: agrees within 2 err, disagrees beyond 3 err.
+def convergence_status(
+    extrapolated: float, err: float | None, theory: float, subject: str = "the extrapolation"
+) -> tuple[Status, str]:
+    """An estimate against the theory: agrees within 2 err, disagrees beyond 3 err.
 
-    An unknown or non-positive error leaves the claim qualified.
+    An unknown or non-positive error leaves the claim qualified.  ``subject`` names
+    the estimate in the reason (an extrapolation, or a local exponent at one range).
 
     Examples
     --------
     >>> convergence_status(4.17, 0.01, 4.1492).status
     <Status.QUALIFIED: 'qualified'>
+    >>> convergence_status(4.2, 0.01, 4.1492, "it").reason
+    'it misses the theory by 5.1 errors'
     """
     if _unknown(err) or not err > 0:
-        return Q, "the extrapolation error is unknown"
+        return Q, f"the error of {subject} is unknown"
     dev = abs(extrapolated - theory) / err
     if dev <= 2:
         return A, ""
     if dev > 3:
-        return D, f"the extrapolation misses the theory by {dev:.1f} errors"
-    return Q, f"the extrapolation is {dev:.1f} errors from the theory"
+        return D, f"{subject} misses the theory by {dev:.1f} errors"
+    return Q, f"{subject} is {dev:.1f} errors from the theory"

@@ -116,7 +116,6 @@ def _ensemble_levels(convergence: Path) -> tuple[list[str], list[Verdict], Verdi
         last = max(s.points, key=lambda p: p.V_over_v0)
         dev = last.sigma_local - s.sigma_theory
         v = combine(_scan_verdicts(s, last.sigma_local, last.sem, extrapolation=False))
-        v = v._replace(reason=v.reason.replace("the extrapolation", "it"))
         limit = combine(_scan_verdicts(s, s.extrapolated, s.err, extrapolation=True))
         if v.status == "disagrees" and limit.status == "agrees":  # a finite-range offset
             v = Verdict(
@@ -401,14 +400,15 @@ def _scan_verdicts(s, value: float, err: float | None, *, extrapolation: bool) -
     The checks apply where the file has them; a rejected form or estimator leaves the
     scan qualified (no measurement, so no disagreement either).
     """
+    subject = "the extrapolation" if extrapolation else "it"
     if s.ensemble_p is None and s.gas_minus_thermal is None:  # a file of single runs
-        return [convergence_status(value, err, s.sigma_theory)]
+        return [convergence_status(value, err, s.sigma_theory, subject)]
     checks = [ensembles_status(s.ensemble_p), _estimator_check(s)]
     if extrapolation and s.fit_chi2_dof is not None:
         checks.append(fit_form_status(*s.fit_chi2_dof))
     if any(c.status != "agrees" for c in checks[1:]):  # no measurement: no disagreement either
         return checks
-    return [convergence_status(value, err, s.sigma_theory), *checks]
+    return [convergence_status(value, err, s.sigma_theory, subject), *checks]
 
 
 def convergence_claim(path: Path = CONVERGENCE) -> Claim:
