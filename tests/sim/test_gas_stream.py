@@ -38,9 +38,12 @@ def test_stream_is_the_reference_xoshiro256plus(seed):
 
 
 def test_stream_state_comes_from_seed_sequence_and_advances_in_place():
+    """The first child of SeedSequence(seed), not the root that seeds default_rng(seed)."""
     rs = stream_state(7)
-    expected = np.random.SeedSequence(7).generate_state(4, np.uint64)
+    expected = np.random.SeedSequence(7).spawn(1)[0].generate_state(4, np.uint64)
     np.testing.assert_array_equal(rs, expected)
+    root = np.random.SeedSequence(7).generate_state(4, np.uint64)
+    assert not np.array_equal(rs, root)
     first = uniforms(rs, 10)
     assert not np.array_equal(rs, expected)  # advanced
     assert not np.array_equal(uniforms(rs, 10), first)

@@ -142,13 +142,17 @@ def seed_kernel(seed):
 def stream_state(seed: int) -> np.ndarray:
     """The four 64-bit words of a kernel stream (xoshiro256+), from ``SeedSequence(seed)``.
 
+    The words come from the sequence's first spawned child: the root's own words
+    seed ``np.random.default_rng(seed)`` (the initial velocities), and the two
+    generators get independent material.
+
     Examples
     --------
     >>> s = stream_state(1)
     >>> s.dtype, s.shape, bool(s.any())
     (dtype('uint64'), (4,), True)
     """
-    words = np.random.SeedSequence(seed).generate_state(4, np.uint64)
+    words = np.random.SeedSequence(seed).spawn(1)[0].generate_state(4, np.uint64)
     if not words.any():  # the one state xoshiro cannot leave (probability 2^-256)
         raise ValueError(f"seed = {seed} gives the all-zero stream state")
     return words
