@@ -27,14 +27,14 @@ import flint
 import mpmath
 import numpy as np
 
-from ..core.params import ParameterError, exact
+from ..core.params import ParameterError, check_dimension, check_restitution, exact
 from ..core.precision import to_mpf
 from .averages import mean_mu_power
 from .impact import impact_average_mp
 from .main_equation import MainParams, closed_form_extra_digits, main_root_arb, main_root_mp
 from .model import CollisionModel, CostHint
 from .rule import alpha, alpha_np, beta, beta_np
-from .soft import check_dimension, check_restitution, check_soft_lam
+from .soft import check_soft_lam
 
 __all__ = ["AngleModel", "FunctionAngleLaw", "PowerAngleLaw"]
 

@@ -38,7 +38,7 @@ import flint
 import mpmath
 
 from ..core.float_start import bracket_root, hyp2f1_near_one
-from ..core.params import MAX_D, ParameterError, exact
+from ..core.params import ParameterError, check_dimension, check_restitution, exact
 from ..core.precision import VerificationError, arb_workdps, fraction_digits, to_arb, to_mpf
 
 __all__ = [
@@ -108,15 +108,11 @@ class MainParams:
     r: Fraction
 
     def __init__(self, d: object, lam: object, r: object) -> None:
-        d_, lam_, r_ = exact(d, "d"), exact(lam, "lam"), exact(r, "r")
-        if not 1 <= d_ <= MAX_D:
-            raise ParameterError("d", d, "real 1 <= d <= 1e4000")
+        d_, lam_, r_ = check_dimension(d), exact(lam, "lam"), check_restitution(r)
         if lam_ <= -1:
             raise ParameterError(
                 "lam", lam, "lam > -1", "<mu^(lam/2)> diverges at grazing impacts for lam <= -1"
             )
-        if not 0 <= r_ < 1:
-            raise ParameterError("r", r, "0 <= r < 1")
         object.__setattr__(self, "d", d_)
         object.__setattr__(self, "lam", lam_)
         object.__setattr__(self, "r", r_)

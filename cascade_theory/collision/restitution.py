@@ -44,7 +44,7 @@ import flint
 import mpmath
 import numpy as np
 
-from ..core.params import ParameterError, exact
+from ..core.params import ParameterError, check_dimension, check_restitution, exact
 from ..core.precision import to_arb, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
@@ -59,8 +59,6 @@ from .paper import PaperModel
 from .rule import alpha, alpha_np, beta, beta_np
 from .soft import (
     SoftPotentialModel,
-    check_dimension,
-    check_restitution,
     check_soft_lam,
     closed_form_extra_digits,
 )

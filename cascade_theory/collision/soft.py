@@ -37,7 +37,7 @@ import flint
 import mpmath
 import numpy as np
 
-from ..core.params import ParameterError, check_digits, exact
+from ..core.params import ParameterError, check_digits, check_dimension, check_restitution, exact
 from ..core.precision import at_two_precisions, to_mpf
 from .averages import mean_rate_weight
 from .impact import impact_average_mp
@@ -47,8 +47,6 @@ from .rule import alpha, alpha_np, beta, beta_np
 
 __all__ = [
     "SoftPotentialModel",
-    "check_dimension",
-    "check_restitution",
     "check_soft_lam",
     "closed_form_extra_digits",
     "grazing_limit_sigma",
@@ -80,34 +78,6 @@ def check_soft_lam(lam: object, name: str = "lam") -> Fraction:
         raise ParameterError(name, lam, "-1 < lam <= 1", GRAZING)
     if value > 1:
         raise ParameterError(name, lam, "-1 < lam <= 1")
-    return value
-
-
-def check_restitution(r: object, name: str = "r") -> Fraction:
-    """``r`` as an exact Fraction, refused unless ``0 <= r < 1``.
-
-    Examples
-    --------
-    >>> check_restitution("0.5")
-    Fraction(1, 2)
-    """
-    value = exact(r, name)
-    if not 0 <= value < 1:
-        raise ParameterError(name, r, "0 <= r < 1", "r = 1 is elastic: no power-law tail")
-    return value
-
-
-def check_dimension(d: object) -> Fraction:
-    """``d`` as an exact Fraction, refused unless ``d >= 1``.
-
-    Examples
-    --------
-    >>> check_dimension(2)
-    Fraction(2, 1)
-    """
-    value = exact(d, "d")
-    if value < 1:
-        raise ParameterError("d", d, "real d >= 1")
     return value
 
 

@@ -43,6 +43,8 @@ __all__ = [
     "ParameterError",
     "Params",
     "check_digits",
+    "check_dimension",
+    "check_restitution",
     "exact",
     "float_digits",
     "parse_exact",
@@ -334,6 +336,65 @@ def check_digits(digits: object) -> int:
     return int(digits)
 
 
+def check_dimension(d: object, name: str = "d") -> Fraction:
+    """``d`` as an exact Fraction, refused unless ``1 <= d <= MAX_D`` (real, not only integer).
+
+    The one home of the dimension's range: :class:`Params`, Eq. (main)'s
+    ``MainParams`` and every collision model check ``d`` here.
+
+    Examples
+    --------
+    >>> check_dimension(2), check_dimension("2.5")
+    (Fraction(2, 1), Fraction(5, 2))
+    >>> check_dimension(0)
+    Traceback (most recent call last):
+    ...
+    cascade_theory.core.params.ParameterError: d = 0 is out of range: allowed real d >= 1
+    """
+    value = exact(d, name)
+    if value < 1:
+        raise ParameterError(name, d, "real d >= 1")
+    if value > MAX_D:
+        raise ParameterError(
+            name,
+            d,
+            "real 1 <= d <= 1e4000",
+            "sigma's root function cancels log10(d) digits, so d = 1e4000 already costs "
+            "6.5 s; beyond, d + 1 + lam <= sigma <= d + 2 + lam gives log10(d) digits",
+        )
+    return value
+
+
+def check_restitution(r: object, name: str = "r") -> Fraction:
+    """``r`` as an exact Fraction, refused unless ``0 <= r < 1``.
+
+    The one home of the restitution coefficient's range (``name`` is the
+    parameter as the caller calls it: ``r``, ``lo``, ``values``).
+
+    Examples
+    --------
+    >>> check_restitution("0.5")
+    Fraction(1, 2)
+    >>> check_restitution("1.5")
+    Traceback (most recent call last):
+    ...
+    cascade_theory.core.params.ParameterError: r = 1.5 is out of range: allowed 0 <= r < 1
+    """
+    value = exact(r, name)
+    if value == 1:
+        raise ParameterError(
+            name,
+            r,
+            "0 <= r < 1",
+            "r = 1 is elastic: the stationary state is Maxwellian, there is no "
+            "power-law tail, and the limit r -> 1 is singular; use r close to 1 "
+            "as an exact decimal string instead",
+        )
+    if not 0 <= value < 1:
+        raise ParameterError(name, r, "0 <= r < 1")
+    return value
+
+
 @dataclass(frozen=True)
 class Params:
     """The model parameters of the paper, validated and exact.
@@ -371,32 +432,11 @@ class Params:
     r: Fraction
 
     def __init__(self, d: object, lam: object, r: object) -> None:
-        d_ = exact(d, "d")
+        d_ = check_dimension(d)
         lam_ = exact(lam, "lam")
-        r_ = exact(r, "r")
-        if d_ < 1:
-            raise ParameterError("d", d, "real d >= 1")
-        if d_ > MAX_D:
-            raise ParameterError(
-                "d",
-                d,
-                "real 1 <= d <= 1e4000",
-                "sigma's root function cancels log10(d) digits, so d = 1e4000 already costs "
-                "6.5 s; beyond, d + 1 + lam <= sigma <= d + 2 + lam gives log10(d) digits",
-            )
         if not 0 <= lam_ <= 1:
             raise ParameterError("lam", lam, "0 <= lam <= 1")
-        if r_ == 1:
-            raise ParameterError(
-                "r",
-                r,
-                "0 <= r < 1",
-                "r = 1 is elastic: the stationary state is Maxwellian, there is no "
-                "power-law tail, and the limit r -> 1 is singular; use r close to 1 "
-                "as an exact decimal string instead",
-            )
-        if not 0 <= r_ < 1:
-            raise ParameterError("r", r, "0 <= r < 1")
+        r_ = check_restitution(r)
         object.__setattr__(self, "d", d_)
         object.__setattr__(self, "lam", lam_)
         object.__setattr__(self, "r", r_)
