@@ -74,3 +74,15 @@ def test_the_stream_belongs_to_the_gas():
     run_gas_until(b, 10 * s.tau0, None, 0.0)
     np.testing.assert_array_equal(a.x, b.x)
     assert a.collisions == b.collisions
+
+
+def test_plain_rejection_leaves_the_gas_and_its_stream_alone():
+    """The benchmark's plain acceptance-rejection runs on copies of the rows and of the stream."""
+    from cascade_theory.sim.gas import plain_rejection_rate
+
+    s = GasState(300, 2, 1.0, 0.5, seed=6)
+    x, rs = s.x.copy(), s.stream.copy()
+    accepted, bound = plain_rejection_rate(s, 2000)
+    assert 0 < accepted <= 2000 and bound > 0
+    np.testing.assert_array_equal(s.x, x)
+    np.testing.assert_array_equal(s.stream, rs)
