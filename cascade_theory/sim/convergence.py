@@ -602,7 +602,7 @@ def _weighted_mean(y, e) -> dict:
     mean = float(np.sum(w * y) / np.sum(w))
     chi2 = float(np.sum(w * (y - mean) ** 2))
     dof = len(y) - 1
-    err = math.sqrt(1 / float(np.sum(w)) * (max(1.0, chi2 / dof) if dof > 0 else 1.0))
+    err = _scaled_error(np.array([[1 / float(np.sum(w))]]), chi2, dof)
     return {"mean": mean, "err": err, "chi2": chi2, "dof": dof}
 
 
