@@ -181,6 +181,7 @@ class ConvergenceScene:
     method: str
     ensemble_p: float | None = None  # two independent ensembles: chi-square p of their gaps
     ensemble_max_z: float | None = None
+    ensemble_extrapolation_z: float | None = None  # the two ensembles' own extrapolations
     gas_minus_thermal: float | None = None  # weighted mean over rates, with its error
     gas_minus_thermal_err: float | None = None
     thermal_chi2_dof: tuple[float, int] | None = None
@@ -193,6 +194,8 @@ def _optional(raw: dict) -> dict:
     out: dict = {}
     if ens := raw.get("ensembles"):
         out.update(ensemble_p=float(ens["p_value"]), ensemble_max_z=float(ens["max_abs_z"]))
+        if ext := ens.get("extrapolations"):
+            out["ensemble_extrapolation_z"] = float(ext["z"])
     if ft := raw.get("fit_theory"):
         out["fit_chi2_dof"] = (float(ft["chi2"]), int(ft["dof"]))
     if rows := raw.get("long_range_thermal"):

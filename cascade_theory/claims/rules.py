@@ -28,6 +28,7 @@ __all__ = [
     "ensembles_status",
     "estimator_status",
     "evidence_status",
+    "extrapolations_status",
     "fit_form_status",
     "holds_status",
     "independent_check_status",
@@ -141,6 +142,34 @@ def ensembles_status(p_value: float | None, alpha: float = 0.01) -> tuple[Status
         return Q, "no second ensemble: the errors are not confirmed"
     if p_value < alpha:
         return Q, f"the two ensembles differ (chi-square p = {p_value:.2g}): errors not confirmed"
+    return A, ""
+
+
+@rule(A, Q)
+def extrapolations_status(z: float | None, alpha: float = 0.01) -> tuple[Status, str]:
+    """Two independent ensembles' own extrapolations: the extrapolation's error confirmed.
+
+    ``z`` is their difference in the combined errors
+    (:func:`~cascade_theory.sim.convergence.ensemble_extrapolations`); a two-sided
+    normal probability below ``alpha`` leaves the extrapolation at most qualified.
+    No second ensemble is no test (the points' own test, :func:`ensembles_status`,
+    caps that case).
+
+    Examples
+    --------
+    >>> extrapolations_status(1.2).status, extrapolations_status(3.1).status
+    (<Status.AGREES: 'agrees'>, <Status.QUALIFIED: 'qualified'>)
+    """
+    from scipy.stats import norm
+
+    if _unknown(z):
+        return A, ""
+    p = float(2 * norm.sf(abs(z)))
+    if p < alpha:
+        return Q, (
+            f"the two ensembles' extrapolations differ by {z:+.1f} errors (p = {p:.2g}): "
+            "the extrapolation's error is not confirmed"
+        )
     return A, ""
 
 

@@ -34,6 +34,7 @@ from .rules import (
     ensembles_status,
     estimator_status,
     evidence_status,
+    extrapolations_status,
     fit_form_status,
     interval_status,
     printed_value_status,
@@ -377,6 +378,8 @@ def _scan_row(s) -> str:
     )
     if s.ensemble_p is not None:
         row += f"; two ensembles: p = {s.ensemble_p:.2g}, max |z| = {s.ensemble_max_z:.1f}"
+    if s.ensemble_extrapolation_z is not None:
+        row += f", their extrapolations {s.ensemble_extrapolation_z:+.1f} errors apart"
     if s.gas_minus_thermal is not None:
         chi2, dof = s.thermal_chi2_dof
         row += (
@@ -403,12 +406,15 @@ def _scan_verdicts(s, value: float, err: float | None, *, extrapolation: bool) -
     subject = "the extrapolation" if extrapolation else "it"
     if s.ensemble_p is None and s.gas_minus_thermal is None:  # a file of single runs
         return [convergence_status(value, err, s.sigma_theory, subject)]
-    checks = [ensembles_status(s.ensemble_p), _estimator_check(s)]
+    checks = [ensembles_status(s.ensemble_p)]
+    if extrapolation:
+        checks.append(extrapolations_status(s.ensemble_extrapolation_z))
+    blocking = [_estimator_check(s)]
     if extrapolation and s.fit_chi2_dof is not None:
-        checks.append(fit_form_status(*s.fit_chi2_dof))
-    if any(c.status != "agrees" for c in checks[1:]):  # no measurement: no disagreement either
-        return checks
-    return [convergence_status(value, err, s.sigma_theory, subject), *checks]
+        blocking.append(fit_form_status(*s.fit_chi2_dof))
+    if any(c.status != "agrees" for c in blocking):  # no measurement: no disagreement either
+        return [*checks, *blocking]
+    return [convergence_status(value, err, s.sigma_theory, subject), *checks, *blocking]
 
 
 def convergence_claim(path: Path = CONVERGENCE) -> Claim:

@@ -8,28 +8,30 @@ extrapolates it to ``V/v0 -> oo``.
 
 Local exponent
 --------------
-Per run, the speed histograms of ``simulate``'s snapshots (taken at equal steps over
-the measured part of the run) are grouped into 20 consecutive time blocks.  In each
-block a truncated power law is fitted by binned maximum likelihood over the central
-half of the log range, ``[v0 x^(1/4), v0 x^(3/4)]`` with ``x = V/v0``.  The estimate
-is the block mean, its error the standard error over the blocks.  The window's edges
-move away from both ``v0`` and ``V`` as ``x`` grows, so corrections from the core (a
-power ``(v0/v)^c``) and from the injection end (a power of ``v/V``) both vanish, like
-``x^(-c/4)``.  One-dimensional hard spheres: the tail is a power law times a
-modulation periodic in ``ln v`` with period ``ln 2`` (a head-on completely inelastic
-collision halves the speed), and the modulation is part of the fitted model
-(:func:`modulation`) over the wide window ``[4 v0, V/4]`` (several periods).
+Per replica run, one truncated power law is fitted by binned maximum likelihood to the
+pooled speed histograms of ``simulate``'s snapshots over the central half of the log
+range, ``[v0 x^(1/4), v0 x^(3/4)]`` with ``x = V/v0`` (:func:`pooled_exponent`).  The
+error of a rate is the scatter of its replicas; the mean of 20 time blocks' fits is
+kept as a cross-check.  The window's edges move away from both ``v0`` and ``V`` as
+``x`` grows, so corrections from the core (a power ``(v0/v)^c``) and from the
+injection end (a power of ``v/V``) both vanish, like ``x^(-c/4)``.  One-dimensional
+hard spheres: the tail is a power law times a modulation periodic in ``ln v`` with
+period ``ln 2`` (a head-on completely inelastic collision halves the speed), and the
+modulation is part of the fitted model (:func:`modulation`) over the wide window
+``[4 v0, V/4]`` (several periods).
 
 Extrapolation
 -------------
-``sigma_local = sigma_inf + a / ln x`` (:func:`fit_log_correction`), weighted least
-squares; the error of ``sigma_inf`` is from the covariance, scaled by
-``sqrt(chi^2/dof)`` when that exceeds 1.  Why this form: the corrections are powers
-``x^(-c/4)`` with a small and unknown ``c``; the three-parameter fit
-``sigma_inf + a x^-w`` (:func:`fit_power_correction`, reported too) does not
-determine ``w`` on the measured ranges (its ``w`` runs to a bound), and over a range of
-two decades a small power is indistinguishable from the two-parameter ``1/ln x``,
-the slowest of these approaches.  The extrapolation carries this choice of form.
+``sigma_local = sigma_inf + a x^-w`` with ``w`` derived
+(:func:`~cascade_theory.driven.corrections.window_exponents`), weighted least squares
+(:func:`fit_fixed_power`).  Its error is the larger of the covariance error (scaled by
+``sqrt(chi^2/dof)`` when that exceeds 1) and the leave-one-rate-out jackknife
+(:func:`jackknife_error`), which does not trust the points' own errors: with a few
+replicas per rate a point whose scatter came out small by chance would otherwise pin
+the fit.  Each of the two ensembles is extrapolated alone as well
+(:func:`ensemble_extrapolations`), the test that this error is honest.  The fits
+``sigma_inf + a / ln x`` (:func:`fit_log_correction`) and ``sigma_inf + a x^-w`` with
+``w`` free (:func:`fit_power_correction`) are reported for comparison.
 
 Only ``simulate``, ``scene_from_dict`` and ``load_scene`` of the simulation package
 are used, and Eq. (main) from :mod:`cascade_theory.driven.exponent`.
@@ -53,10 +55,12 @@ __all__ = [
     "combine_point",
     "convergence_markdown",
     "ensemble_agreement",
+    "ensemble_extrapolations",
     "fit_fixed_power",
     "fit_log_correction",
     "fit_power_correction",
     "fit_window",
+    "jackknife_error",
     "local_exponent",
     "long_range_thermal",
     "main",
@@ -78,7 +82,8 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 # rates, particles per replica, replicas per ensemble, and the lottery awards of one
 # replica's measured half (the duration per rate follows: awards / (rate N / 2)).  Four
 # replicas of N = 5000 cost what one run of N = 20000 did, over the same duration; each
-# ensemble has eight (2D hard spheres: four of N = 20000).
+# ensemble has eight (2D hard spheres: eight of N = 20000 since the second generation's
+# two extrapolations 3.1 errors apart, docs/convergence.md: four gave errors with 3 dof).
 SCANS: dict = {
     "convergence-2d-maxwell": {
         "d": 2,
@@ -94,7 +99,7 @@ SCANS: dict = {
         # N = 5000 gave a tail 0.1 below the thermal cascade's from V/v0 ~ 900 on, which
         # N = 20000 at the same gamma did not (docs/convergence.md): a finite-N effect
         "particles": 20000,
-        "replicas": 4,
+        "replicas": 8,
         "awards": 12000,  # 3x: the central window is sparse in hard spheres
         "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 1.5e-6],
     },
@@ -526,6 +531,37 @@ def fit_fixed_power(x, y, sem, w) -> dict:
     return fit
 
 
+def jackknife_error(x, y, sem, w) -> float:
+    """Leave-one-rate-out jackknife error of ``sigma_inf`` in :func:`fit_fixed_power`.
+
+    ``sqrt((n-1)/n * sum_i (s_i - mean s)^2)``, with ``s_i`` the fit without point
+    ``i``.  It measures how much the limit depends on each rate, whatever the points'
+    stated errors say, so it also catches a point whose error is too small, and part
+    of a form that does not describe the points.  ``nan`` with fewer than four points
+    (a fit without one point would have no degree of freedom).
+
+    Examples
+    --------
+    Exact data give no spread; one displaced point gives more than the covariance
+    error (already scaled by its chi-square) says:
+
+    >>> x, e = np.array([100.0, 300, 1000, 3000, 10000]), np.full(5, 1e-3)
+    >>> y = 3.2 + 0.4 * x**-0.3
+    >>> float(jackknife_error(x, y, e, 0.3)) < 1e-12
+    True
+    >>> y[0] += 0.01
+    >>> jackknife_error(x, y, e, 0.3) > fit_fixed_power(x, y, e, 0.3)["err"]
+    True
+    """
+    x, y, sem = (np.asarray(v, dtype=float) for v in (x, y, sem))
+    n = len(x)
+    if n < 4:
+        return math.nan
+    keep = ~np.eye(n, dtype=bool)
+    s = np.array([fit_fixed_power(x[k], y[k], sem[k], w)["sigma"] for k in keep])
+    return float(math.sqrt((n - 1) / n * np.sum((s - s.mean()) ** 2)))
+
+
 def fit_log_correction(x, y, sem) -> dict:
     """Fit ``y = s_inf + a / ln x`` (weighted linear least squares).
 
@@ -690,6 +726,16 @@ def ensemble_agreement(ensembles: dict, period: float | None) -> dict:
     }
 
 
+def _theory_fit(x, y, e, w) -> dict:
+    """:func:`fit_fixed_power` with its error the larger of covariance and jackknife."""
+    fit = fit_fixed_power(x, y, e, w)
+    fit["err_covariance"] = fit["err"]
+    fit["err_jackknife"] = jackknife_error(x, y, e, w)
+    if math.isfinite(fit["err_jackknife"]):
+        fit["err"] = max(fit["err"], fit["err_jackknife"])
+    return fit
+
+
 def _extrapolation(x, y, e, exponents: dict | None, log: dict):
     """The derived-form fit (with ``exponents``), the extrapolation it gives and its text."""
     if exponents is None:
@@ -698,16 +744,56 @@ def _extrapolation(x, y, e, exponents: dict | None, log: dict):
             "when above 1 (fit_power: sigma_inf + a x^-w with w free, for comparison)"
         )
         return None, {"sigma": log["sigma"], "err": log["err"]}, how
-    fit = fit_fixed_power(x, y, e, exponents["leading"])
+    fit = _theory_fit(x, y, e, exponents["leading"])
     how = (
         f"extrapolation: weighted fit sigma_inf + a x^-w with w = {exponents['leading']:.4f} "
         "derived (driven.corrections.window_exponents: the smallest of the core 1/2, the "
-        "nonlinear (sigma - d)/4 and the injection end (s - Re kappa_1)/4), error scaled "
-        "by sqrt(chi2/dof) when above 1; beside it, the gas against the thermal-target "
-        "cascade at the same v0, V and window (thermal), and for comparison the fits "
-        "sigma_inf + a/ln x (fit_log) and sigma_inf + a x^-w, w free (fit_power)"
+        "nonlinear (sigma - d)/4 and the injection end (s - Re kappa_1)/4); error the "
+        "larger of the covariance error (scaled by sqrt(chi2/dof) when above 1) and the "
+        "leave-one-rate-out jackknife; each ensemble extrapolated alone beside it; the gas "
+        "against the thermal-target cascade at the same v0, V and window (thermal), and "
+        "for comparison the fits sigma_inf + a/ln x (fit_log) and sigma_inf + a x^-w, w "
+        "free (fit_power)"
     )
     return fit, {"sigma": fit["sigma"], "err": fit["err"]}, how
+
+
+def ensemble_extrapolations(ensembles: dict, period: float | None, w: float) -> dict:
+    """Each of two independent ensembles extrapolated alone, and their difference.
+
+    The same fit and error as the scan's extrapolation (:func:`fit_fixed_power`, the
+    error the larger of covariance and jackknife).  ``z`` is the difference in the
+    combined errors and ``p_value`` its two-sided normal probability: the test that
+    the extrapolation's error is honest, as :func:`ensemble_agreement` is for the
+    points.
+
+    Examples
+    --------
+    >>> xs = (100.0, 300.0, 1000.0, 3000.0, 10000.0)
+    >>> a = [Point(1e-3, x, 3.20 + 0.4 * x**-0.3, 1e-3, None, None, 0.0) for x in xs]
+    >>> b = [Point(1e-3, x, 3.21 + 0.4 * x**-0.3, 1e-3, None, None, 0.0) for x in xs]
+    >>> r = ensemble_extrapolations({1: a, 2: b}, None, 0.3)
+    >>> [round(f["sigma"], 6) for f in r["fits"]], round(r["diff"], 6), r["p_value"] < 1e-6
+    ([3.2, 3.21], -0.01, True)
+    """
+    from scipy.stats import norm
+
+    (ka, a), (kb, b) = sorted(ensembles.items())
+    fits = [_theory_fit(*_series(pts, period), w) for pts in (a, b)]
+    diff = fits[0]["sigma"] - fits[1]["sigma"]
+    err = math.hypot(fits[0]["err"], fits[1]["err"])
+    return {
+        "ensembles": [ka, kb],
+        "fits": [
+            {key: f[key] for key in ("sigma", "err", "err_covariance", "err_jackknife", "chi2")}
+            | {"dof": f["dof"]}
+            for f in fits
+        ],
+        "diff": diff,
+        "err": err,
+        "z": diff / err,
+        "p_value": float(2 * norm.sf(abs(diff / err))),
+    }
 
 
 def _method(spec: dict, ensembles: int, how: str) -> str:
@@ -797,6 +883,10 @@ def scan_entry(
         entry["window_exponents"] = exponents
     if ensembles:
         entry["ensembles"] = ensemble_agreement(ensembles, period)
+        if exponents is not None:
+            entry["ensembles"]["extrapolations"] = ensemble_extrapolations(
+                ensembles, period, exponents["leading"]
+            )
         entry["ensemble_runs"] = {
             str(k): [asdict(pt) for pt in pts] for k, pts in sorted(ensembles.items())
         }
@@ -992,10 +1082,31 @@ def _long_range_rows(data: dict) -> list[str]:
     return lines if len(lines) > 2 else []
 
 
+def _extrapolation_rows(data: dict) -> list[str]:
+    """The extrapolation's two errors and each ensemble's own extrapolation."""
+    lines = [
+        "| scan | extrapolated | covariance error | jackknife error | ensemble 1 alone "
+        "| ensemble 2 alone | difference (z, p) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name, entry in sorted(data["scenes"].items()):
+        ft, ext = entry.get("fit_theory"), entry.get("ensembles", {}).get("extrapolations")
+        if not ft or not ext or "err_jackknife" not in ft:
+            continue
+        a, b = ext["fits"]
+        lines.append(
+            f"| {name} | {ft['sigma']:.4f} +- {ft['err']:.4f} | {ft['err_covariance']:.4f} "
+            f"| {ft['err_jackknife']:.4f} | {a['sigma']:.4f} +- {a['err']:.4f} "
+            f"| {b['sigma']:.4f} +- {b['err']:.4f} "
+            f"| {ext['diff']:+.4f} ({ext['z']:+.1f}, {ext['p_value']:.2f}) |"
+        )
+    return lines if len(lines) > 2 else []
+
+
 def convergence_markdown(data: dict) -> str:
     """The tables of docs/convergence.md (pure: renders ``data``; example in :func:`scan_entry`)."""
-    long = _long_range_rows(data)
-    tables = [*_summary_rows(data), "", *_run_rows(data)]
+    long, extra = _long_range_rows(data), _extrapolation_rows(data)
+    tables = [*_summary_rows(data), "", *([*extra, ""] if extra else []), *_run_rows(data)]
     return "\n".join([*tables, "", *long] if long else tables) + "\n"
 
 

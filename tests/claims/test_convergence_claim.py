@@ -146,3 +146,29 @@ def test_a_rejected_form_or_estimator_is_no_measurement(
     c = convergence_claim(_ensemble_file(tmp_path, dev, fit_chi2, long_dev))
     assert c.status == expected, c.explanation
     assert says in c.explanation
+
+
+@pytest.mark.parametrize(
+    ("dev", "z", "expected", "says"),
+    [
+        (1.0, 1.5, "agrees", ""),
+        (1.0, 3.0, "qualified", "extrapolations differ by +3.0 errors (p = 0.0027)"),
+        # a disagreement whose error is not confirmed stays a disagreement (weakest wins)
+        (5.0, 3.0, "disagrees", "misses the theory by 5.0 errors"),
+        (1.0, None, "agrees", ""),  # an older file without the per-ensemble extrapolations
+    ],
+)
+def test_ensembles_own_extrapolations_confirm_the_error(tmp_path, dev, z, expected, says):
+    # issue 28: the points of two ensembles may agree while their extrapolations do not
+    # (2D hard spheres, two generations 3.1 errors apart): then the extrapolation's error is
+    # not confirmed and the scan is at most qualified
+    path = _ensemble_file(tmp_path, dev)
+    data = json.loads(path.read_text())
+    if z is not None:
+        data["scenes"]["driven-2d-hard-spheres"]["ensembles"]["extrapolations"] = {"z": z}
+    path.write_text(json.dumps(data))
+    c = convergence_claim(path)
+    assert c.status == expected, c.explanation
+    assert says in c.explanation
+    if z is not None:
+        assert f"their extrapolations {z:+.1f} errors apart" in c.computed

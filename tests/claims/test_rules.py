@@ -92,6 +92,12 @@ CASES = {
         ((0.0099,), Q),
         ((None,), Q),  # one ensemble only: the errors are not confirmed
     ],
+    "extrapolations_status": [  # two-sided normal p of z against alpha = 0.01
+        ((1.2,), A),
+        ((-2.57,), A),  # p = 0.0102: just kept
+        ((2.59,), Q),  # p = 0.0096: just not confirmed
+        ((None,), A),  # no second ensemble: no test here (ensembles_status caps it)
+    ],
     "fit_form_status": [  # chi-square survival (scipy.stats.chi2.sf) against alpha = 0.01
         ((6.4, 3), A),  # p = 0.094
         ((13.2, 4), A),  # p = 0.01034: just kept

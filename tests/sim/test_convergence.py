@@ -13,9 +13,13 @@ from hypothesis import example, given
 from hypothesis import strategies as st
 
 from cascade_theory.sim.convergence import (
+    Point,
     central_window,
+    ensemble_extrapolations,
+    fit_fixed_power,
     fit_log_correction,
     fit_power_correction,
+    jackknife_error,
     local_exponent,
     modulated_fit,
     modulation,
@@ -158,3 +162,106 @@ def test_block_means_are_biased_where_counts_are_sparse_and_the_pooled_fit_is_no
         bias = np.mean(values) - sigma
         se = np.std(values, ddof=1) / math.sqrt(len(values))
         assert (bias > 4 * se) if biased else (abs(bias) < 3 * se), (bias, se)
+
+
+# The 2D hard-sphere scan's layout (cascade_theory/data/convergence.json): its ranges and
+# the replica-scatter errors of its points, w = 1/2 (driven.corrections.window_exponents)
+X_HS = np.array([85.0, 191, 363, 682, 1176, 3027])
+SEM_HS = np.array([0.001, 0.003, 0.007, 0.011, 0.016, 0.026])
+
+
+def _leave_one_out_closed_form(x, y, sem, w):
+    """Leave-one-out limits of a weighted linear fit without refitting (independent method).
+
+    beta_(i) = beta - (X'WX)^-1 x_i w_i r_i / (1 - h_i), with h_i the leverage.
+    """
+    X = np.column_stack([np.ones_like(x), x**-w])
+    wt = 1 / sem**2
+    B = np.linalg.inv(X.T @ (wt[:, None] * X))
+    beta = B @ X.T @ (wt * y)
+    r = y - X @ beta
+    h = np.einsum("ij,jk,ik->i", X, B, X) * wt
+    return np.array([(beta - B @ X[i] * wt[i] * r[i] / (1 - h[i]))[0] for i in range(len(x))])
+
+
+def test_jackknife_matches_the_closed_form_leave_one_out():
+    rng = np.random.default_rng(5)
+    y = 4.15 - 0.4 * X_HS**-0.5 + rng.normal(0, SEM_HS)
+    s = _leave_one_out_closed_form(X_HS, y, SEM_HS, 0.5)
+    n = len(X_HS)
+    expected = math.sqrt((n - 1) / n * np.sum((s - s.mean()) ** 2))  # the jackknife's definition
+    assert jackknife_error(X_HS, y, SEM_HS, 0.5) == pytest.approx(expected, rel=1e-9)
+    assert math.isnan(jackknife_error(X_HS[:3], y[:3], SEM_HS[:3], 0.5))  # too few points
+
+
+def test_jackknife_rule_covers_where_errors_come_from_eight_replicas():
+    """Errors estimated from 8 replicas per rate: the plain fit under-covers, the rule not.
+
+    2000 synthetic scans with limit 4.15 (binomial sd of a coverage near 0.95: 0.005).
+    With errors estimated from R = 8 samples the inverse-variance weights favour the
+    points whose scatter came out small, and the covariance error's 95% interval covers
+    about 90% (0.90 measured); the larger of covariance and jackknife covers 0.965.
+    """
+    rng = np.random.default_rng(28)
+    R, trials, plain, rule = 8, 2000, 0, 0
+    truth = 4.15 - 0.4 * X_HS**-0.5
+    for _ in range(trials):
+        runs = truth[:, None] + SEM_HS[:, None] * math.sqrt(R) * rng.standard_normal((6, R))
+        y, e = runs.mean(1), runs.std(1, ddof=1) / math.sqrt(R)
+        fit = fit_fixed_power(X_HS, y, e, 0.5)
+        dev = abs(fit["sigma"] - 4.15)
+        plain += dev < 1.96 * fit["err"]
+        rule += dev < 1.96 * max(fit["err"], jackknife_error(X_HS, y, e, 0.5))
+    assert plain / trials < 0.93  # the problem the rule answers (0.95 - 4 sd)
+    assert 0.94 <= rule / trials <= 0.99  # 95% - 2 sd, and not far above it either
+
+
+def test_ensemble_extrapolations_see_two_limits_apart():
+    rng = np.random.default_rng(9)
+
+    def ensemble(limit):
+        y = limit - 0.4 * X_HS**-0.5 + rng.normal(0, SEM_HS)
+        return [
+            Point(1e-3, x, yi, e, None, None, 0.0) for x, yi, e in zip(X_HS, y, SEM_HS, strict=True)
+        ]
+
+    same = ensemble_extrapolations({1: ensemble(4.15), 2: ensemble(4.15)}, None, 0.5)
+    apart = ensemble_extrapolations({1: ensemble(4.15), 2: ensemble(4.25)}, None, 0.5)
+    # each fit's error is the rule's: at least the jackknife and the covariance error
+    for fit in (*same["fits"], *apart["fits"]):
+        assert fit["err"] == max(fit["err_covariance"], fit["err_jackknife"])
+    assert abs(same["z"]) < 3 and same["p_value"] > 0.003
+    # 0.1 apart with errors near 0.01 each: far beyond 3 combined errors
+    assert apart["diff"] == pytest.approx(-0.1, abs=0.05) and apart["z"] < -3
+
+
+def test_scan_entry_stores_and_renders_the_extrapolation_test():
+    from cascade_theory.sim.convergence import SCANS, convergence_markdown, scan_entry
+
+    rng = np.random.default_rng(11)
+
+    def ensemble():
+        y = 4.15 - 0.4 * X_HS**-0.5 + rng.normal(0, SEM_HS)
+        return [
+            Point(r, x, yi, e, None, None, 0.0, None, 8)
+            for r, x, yi, e in zip(range(6), X_HS, y, SEM_HS, strict=True)
+        ]
+
+    per = {1: ensemble(), 2: ensemble()}
+    pooled = [
+        Point(a.rate, a.V_over_v0, (a.sigma_local + b.sigma_local) / 2, a.sem / 2**0.5,
+              None, None, 0.0, None, 16)
+        for a, b in zip(per[1], per[2], strict=True)
+    ]  # fmt: skip
+    entry = scan_entry("demo", SCANS["convergence-2d-hard-spheres"], pooled, per,
+                       exponents={"leading": 0.5})  # fmt: skip
+    ft, ext = entry["fit_theory"], entry["ensembles"]["extrapolations"]
+    assert entry["extrapolated"]["err"] == max(ft["err_covariance"], ft["err_jackknife"])
+    for fit, k in zip(ext["fits"], (1, 2), strict=True):  # each ensemble alone, same fit
+        x, y, e = (
+            np.array(v)
+            for v in zip(*[(p.V_over_v0, p.sigma_local, p.sem) for p in per[k]], strict=True)
+        )
+        assert fit["sigma"] == fit_fixed_power(x, y, e, 0.5)["sigma"]
+    table = convergence_markdown({"scenes": {"demo": entry}})
+    assert "| jackknife error |" in table and f"({ext['z']:+.1f}, " in table
