@@ -56,6 +56,7 @@ __all__ = [
     "convergence_markdown",
     "ensemble_agreement",
     "ensemble_extrapolations",
+    "fit_extrapolation",
     "fit_fixed_power",
     "fit_log_correction",
     "fit_power_correction",
@@ -67,6 +68,7 @@ __all__ = [
     "measure_replica",
     "modulated_fit",
     "modulation",
+    "particles_at",
     "plot_convergence",
     "pooled_exponent",
     "replica_tasks",
@@ -101,7 +103,13 @@ SCANS: dict = {
         "particles": 20000,
         "replicas": 8,
         "awards": 12000,  # 3x: the central window is sparse in hard spheres
-        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 1.5e-6],
+        "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 2.5e-6],
+        # At gamma = 1.5e-6, N = 20000 (V/v0 = 3026) gave 4.096 +- 0.022, 0.060 +- 0.022 below
+        # the thermal cascade, and 8 replicas of N = 80000 at 2.5e-6 (V/v0 = 3080) gave 4.158
+        # +- 0.013, on it: the finite-N effect N = 5000 showed from V/v0 ~ 900 on
+        # (docs/convergence.md).  The largest range runs with N = 80000 (awards per particle
+        # kept, so 48000).
+        "particles_at": {2.5e-6: 80000},
     },
     "convergence-3d-hard-spheres": {
         "d": 3,
@@ -305,9 +313,24 @@ def pooled_exponent(
     return modulated_fit(np.asarray(counts)[i:j], sub, period)[0] + d - 1
 
 
+def particles_at(spec: dict, rate: float) -> int:
+    """The particles of a scan's replicas at ``rate``: ``particles``, or ``particles_at[rate]``.
+
+    Examples
+    --------
+    >>> particles_at({"particles": 20000, "particles_at": {2.5e-6: 80000}}, 2.5e-6)
+    80000
+    >>> particles_at({"particles": 5000}, 1e-3)
+    5000
+    """
+    return int(spec.get("particles_at", {}).get(rate, spec["particles"]))
+
+
 def _scene_dict(name: str, spec: dict, rate: float, snapshots: int, seed: int) -> dict:
-    awards = spec.get("awards", 4000)  # lottery awards in the measured half
-    duration = awards / (rate * spec["particles"] * 0.5)
+    n = particles_at(spec, rate)
+    # lottery awards in the measured half, per particle as for spec["particles"]
+    awards = spec.get("awards", 4000) * n / spec["particles"]
+    duration = awards / (rate * n * 0.5)
     times = [duration * (0.5 + 0.5 * (k + 1) / snapshots) for k in range(snapshots)]
     return {
         "scene": {
@@ -316,7 +339,7 @@ def _scene_dict(name: str, spec: dict, rate: float, snapshots: int, seed: int) -
             "d": spec["d"],
             "lam": spec["lam"],
             "r": 0.0,
-            "particles": spec["particles"],
+            "particles": n,
             "seed": seed,
             "duration": duration,
             "warmup": 0.5,
@@ -726,11 +749,25 @@ def ensemble_agreement(ensembles: dict, period: float | None) -> dict:
     }
 
 
-def _theory_fit(x, y, e, w) -> dict:
-    """:func:`fit_fixed_power` with its error the larger of covariance and jackknife."""
-    fit = fit_fixed_power(x, y, e, w)
+def fit_extrapolation(x, y, sem, w) -> dict:
+    """The scans' extrapolation: :func:`fit_fixed_power`, its error the larger of two.
+
+    ``err`` is the larger of the covariance error (``err_covariance``, scaled by
+    ``sqrt(chi^2/dof)`` when that exceeds 1) and the leave-one-rate-out jackknife
+    (``err_jackknife``, :func:`jackknife_error`; with fewer than four points only the
+    former).
+
+    Examples
+    --------
+    >>> x = np.array([100.0, 300, 1000, 3000, 10000])
+    >>> y = 3.2 + 0.4 * x**-0.3 + np.array([0.002, -0.001, 0.0, 0.001, -0.002])
+    >>> fit = fit_extrapolation(x, y, np.full(5, 1e-3), 0.3)
+    >>> fit["err"] == max(fit["err_covariance"], fit["err_jackknife"])
+    True
+    """
+    fit = fit_fixed_power(x, y, sem, w)
     fit["err_covariance"] = fit["err"]
-    fit["err_jackknife"] = jackknife_error(x, y, e, w)
+    fit["err_jackknife"] = jackknife_error(x, y, sem, w)
     if math.isfinite(fit["err_jackknife"]):
         fit["err"] = max(fit["err"], fit["err_jackknife"])
     return fit
@@ -744,7 +781,7 @@ def _extrapolation(x, y, e, exponents: dict | None, log: dict):
             "when above 1 (fit_power: sigma_inf + a x^-w with w free, for comparison)"
         )
         return None, {"sigma": log["sigma"], "err": log["err"]}, how
-    fit = _theory_fit(x, y, e, exponents["leading"])
+    fit = fit_extrapolation(x, y, e, exponents["leading"])
     how = (
         f"extrapolation: weighted fit sigma_inf + a x^-w with w = {exponents['leading']:.4f} "
         "derived (driven.corrections.window_exponents: the smallest of the core 1/2, the "
@@ -779,7 +816,7 @@ def ensemble_extrapolations(ensembles: dict, period: float | None, w: float) -> 
     from scipy.stats import norm
 
     (ka, a), (kb, b) = sorted(ensembles.items())
-    fits = [_theory_fit(*_series(pts, period), w) for pts in (a, b)]
+    fits = [fit_extrapolation(*_series(pts, period), w) for pts in (a, b)]
     diff = fits[0]["sigma"] - fits[1]["sigma"]
     err = math.hypot(fits[0]["err"], fits[1]["err"])
     return {
@@ -810,8 +847,9 @@ def _method(spec: dict, ensembles: int, how: str) -> str:
         if ensembles
         else "one run per rate"
     )
+    more = "".join(f" (N = {n} at gamma = {r:g})" for r, n in spec.get("particles_at", {}).items())
     return (
-        f"driven gas, r = 0, lottery injection, N = {spec['particles']}, {runs} "
+        f"driven gas, r = 0, lottery injection, N = {spec['particles']}{more}, {runs} "
         f"{spec['rates']} ({spec.get('awards', 4000)} awards measured each); local exponent: "
         f"{local}, x = V/v0, per replica one fit to its pooled histogram of 400 snapshots "
         "(the mean of 20 time blocks' fits kept as a cross-check); error: the replicas' "
@@ -874,7 +912,7 @@ def scan_entry(
         "fit_power": power,
         "fit_log": log,
         "fit_engine_log": _engine_fit(points),
-        "runs": [asdict(pt) for pt in points],
+        "runs": [asdict(pt) | {"particles": particles_at(spec, pt.rate)} for pt in points],
     }
     if thermal is not None:
         entry["thermal"] = thermal
@@ -1035,7 +1073,7 @@ def _summary_rows(data: dict) -> list[str]:
 
 def _run_rows(data: dict) -> list[str]:
     lines = [
-        "| scan | gamma | replicas | V/v0 | local exponent (replica scatter; blocks) "
+        "| scan | gamma | replicas (N) | V/v0 | local exponent (replica scatter; blocks) "
         "| thermal cascade | gas - thermal | engine (KS window) | modulation "
         "(log10 amplitude; sigma with / without) | CPU s |",
         "|---|---|---|---|---|---|---|---|---|---|",
@@ -1059,8 +1097,11 @@ def _run_rows(data: dict) -> list[str]:
                 th_txt = f"{th:.4f} +- {run['sem_thermal']:.4f}"
                 err_gap = math.hypot(run["sem"], run["sem_thermal"])
                 gap = f"{run['sigma_local'] - th:+.4f} +- {err_gap:.4f}"
+            reps = f"{run.get('replicas', 1)}" + (
+                f" ({run['particles']})" if "particles" in run else ""
+            )
             lines.append(
-                f"| {name} | {run['rate']:g} | {run.get('replicas', 1)} | {run['V_over_v0']:.0f} "
+                f"| {name} | {run['rate']:g} | {reps} | {run['V_over_v0']:.0f} "
                 f"| {run['sigma_local']:.4f} +- {err} | {th_txt} | {gap} | {eng_txt} | {wave} "
                 f"| {run['wall_seconds']:.0f} |"
             )
@@ -1132,14 +1173,16 @@ def replica_tasks(name: str, spec: dict) -> list[tuple]:
 def _task_cost(task: tuple) -> float:
     """Relative cost of a replica run (its duration times particles; hard spheres 3x)."""
     _, spec, rate, _ = task
-    return spec.get("awards", 4000) / rate * (3.0 if spec["lam"] else 1.0)
+    n = particles_at(spec, rate) / spec["particles"]
+    return spec.get("awards", 4000) * n / rate * (3.0 if spec["lam"] else 1.0)
 
 
 def _cache_path(cache, task: tuple):
     from pathlib import Path
 
     name, spec, rate, seed = task
-    return Path(cache) / f"{name}-N{spec['particles']}-{rate:g}-{seed}.json" if cache else None
+    n = particles_at(spec, rate)
+    return Path(cache) / f"{name}-N{n}-{rate:g}-{seed}.json" if cache else None
 
 
 def run_replicas(tasks: list[tuple], cache=None, workers: int = 2, progress=None) -> dict:

@@ -16,6 +16,7 @@ from cascade_theory.sim.convergence import (
     Point,
     central_window,
     ensemble_extrapolations,
+    fit_extrapolation,
     fit_fixed_power,
     fit_log_correction,
     fit_power_correction,
@@ -208,10 +209,10 @@ def test_jackknife_rule_covers_where_errors_come_from_eight_replicas():
     for _ in range(trials):
         runs = truth[:, None] + SEM_HS[:, None] * math.sqrt(R) * rng.standard_normal((6, R))
         y, e = runs.mean(1), runs.std(1, ddof=1) / math.sqrt(R)
-        fit = fit_fixed_power(X_HS, y, e, 0.5)
+        fit = fit_extrapolation(X_HS, y, e, 0.5)  # the scans' rule
         dev = abs(fit["sigma"] - 4.15)
-        plain += dev < 1.96 * fit["err"]
-        rule += dev < 1.96 * max(fit["err"], jackknife_error(X_HS, y, e, 0.5))
+        plain += dev < 1.96 * fit["err_covariance"]
+        rule += dev < 1.96 * fit["err"]
     assert plain / trials < 0.93  # the problem the rule answers (0.95 - 4 sd)
     assert 0.94 <= rule / trials <= 0.99  # 95% - 2 sd, and not far above it either
 
@@ -265,3 +266,16 @@ def test_scan_entry_stores_and_renders_the_extrapolation_test():
         assert fit["sigma"] == fit_fixed_power(x, y, e, 0.5)["sigma"]
     table = convergence_markdown({"scenes": {"demo": entry}})
     assert "| jackknife error |" in table and f"({ext['z']:+.1f}, " in table
+
+
+def test_a_rate_with_more_particles_keeps_the_awards_per_particle():
+    # the measured half holds awards / (gamma N / 2) time units: 4x the particles at the same
+    # awards per particle (4x the awards) is the same duration, and the scene carries its N
+    from cascade_theory.sim.convergence import SCANS, _scene_dict, particles_at
+
+    spec = dict(SCANS["convergence-2d-hard-spheres"], particles_at={2.5e-6: 80000})
+    big = _scene_dict("x", spec, 2.5e-6, 4, 1)["scene"]
+    small = _scene_dict("x", dict(spec, particles_at={}), 2.5e-6, 4, 1)["scene"]
+    assert particles_at(spec, 2.5e-6) == big["particles"] == 80000 and small["particles"] == 20000
+    assert big["duration"] == pytest.approx(small["duration"], rel=1e-12)
+    assert big["duration"] == pytest.approx(12000 / (2.5e-6 * 20000 / 2), rel=1e-12)

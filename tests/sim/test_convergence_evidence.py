@@ -11,7 +11,7 @@ import math
 import pytest
 
 from cascade_theory.claims.evidence import CONVERGENCE
-from cascade_theory.sim.convergence import ENSEMBLES, SCANS, measure_replica
+from cascade_theory.sim.convergence import ENSEMBLES, SCANS, measure_replica, particles_at
 from cascade_theory.sim.provenance import stale_reasons
 from cascade_theory.sim.run import replica_seeds
 
@@ -47,3 +47,6 @@ def test_every_scan_has_two_ensembles_of_the_stated_size(stored):
             assert [p["rate"] for p in pts] == spec["rates"]
             assert all(p["replicas"] == spec["replicas"] for p in pts)
         assert all(p["replicas"] == 2 * spec["replicas"] for p in entry["runs"])
+        assert [p["particles"] for p in entry["runs"]] == [
+            particles_at(spec, r) for r in spec["rates"]
+        ]
