@@ -105,8 +105,8 @@ SCANS: dict = {
         "awards": 12000,  # 3x: the central window is sparse in hard spheres
         "rates": [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 2.5e-6],
         # At gamma = 1.5e-6, N = 20000 (V/v0 = 3026) gave 4.096 +- 0.022, 0.060 +- 0.022 below
-        # the thermal cascade, and 8 replicas of N = 80000 at 2.5e-6 (V/v0 = 3080) gave 4.158
-        # +- 0.013, on it: the finite-N effect N = 5000 showed from V/v0 ~ 900 on
+        # the thermal cascade, and 8 replicas of N = 80000 at 2.5e-6 (V/v0 = 3085) gave 4.165
+        # +- 0.015, on it: the finite-N effect N = 5000 showed from V/v0 ~ 900 on
         # (docs/convergence.md).  The largest range runs with N = 80000 (awards per particle
         # kept, so 48000).
         "particles_at": {2.5e-6: 80000},
