@@ -798,11 +798,10 @@ def _extrapolation(x, y, e, exponents: dict | None, log: dict):
 def ensemble_extrapolations(ensembles: dict, period: float | None, w: float) -> dict:
     """Each of two independent ensembles extrapolated alone, and their difference.
 
-    The same fit and error as the scan's extrapolation (:func:`fit_fixed_power`, the
-    error the larger of covariance and jackknife).  ``z`` is the difference in the
-    combined errors and ``p_value`` its two-sided normal probability: the test that
-    the extrapolation's error is honest, as :func:`ensemble_agreement` is for the
-    points.
+    The same fit and error as the scan's extrapolation (:func:`fit_extrapolation`).
+    ``z`` is the difference in the combined errors and ``p_value`` its two-sided normal
+    probability: the test that the extrapolation's error is honest, as
+    :func:`ensemble_agreement` is for the points.
 
     Examples
     --------
@@ -1172,9 +1171,9 @@ def replica_tasks(name: str, spec: dict) -> list[tuple]:
 
 def _task_cost(task: tuple) -> float:
     """Relative cost of a replica run (its duration times particles; hard spheres 3x)."""
-    _, spec, rate, _ = task
-    n = particles_at(spec, rate) / spec["particles"]
-    return spec.get("awards", 4000) * n / rate * (3.0 if spec["lam"] else 1.0)
+    name, spec, rate, seed = task
+    scene = _scene_dict(name, spec, rate, 1, seed)["scene"]
+    return scene["duration"] * scene["particles"] * (3.0 if spec["lam"] else 1.0)
 
 
 def _cache_path(cache, task: tuple):

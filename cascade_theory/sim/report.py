@@ -663,7 +663,7 @@ def validate(out_dir: str | Path = "docs", *, quick: bool = False, progress=None
     figures.mkdir(parents=True, exist_ok=True)
     data = measure(quick, progress)
     conv = Path(__file__).resolve().parent.parent / "data" / "convergence.json"
-    if conv.is_file():  # measured apart (sim.convergence: 46 CPU-minutes), reported here
+    if conv.is_file():  # measured apart (sim.convergence, docs/convergence.md), reported here
         data["convergence"] = json.loads(conv.read_text(encoding="utf-8"))
     _figures(data, figures)
     stem = "validation-quick" if quick else "validation"
